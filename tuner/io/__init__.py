@@ -1,0 +1,4 @@
+"""Recordings in and out, judged at the door."""
+from .recording import Recording
+
+__all__ = ["Recording"]
