@@ -40,7 +40,7 @@ _rhs = nb.njit(inline="always")(seat_rhs)
 SEAT_ACC, TRAVEL, REL_VEL, DAMPER_FORCE, BUSHING = 0, 1, 2, 3, 4
 
 
-@nb.njit(parallel=True, error_model="numpy", cache=True)
+@nb.njit(parallel=True, error_model="numpy", cache=True, nogil=True)
 def integrate_batch(base_acc, dt, n_sub, coef, friction_scale, want, out):
     """Integrate len(coef) parameter sets over one base-acceleration record.
 

@@ -1,0 +1,123 @@
+"""Problem definitions: bad files are refused at load with the key and the fix; good ones evaluate."""
+import textwrap
+
+import numpy as np
+import pytest
+
+from tuner.errors import ProblemDefinitionError
+from tuner.io.recording import Recording
+from tuner.models import seat
+from tuner.models.seat_simulator import simulate_seat
+from tuner.problems.definition import load_problem
+
+
+@pytest.fixture(scope="module")
+def record_csv(tmp_path_factory):
+    rng = np.random.default_rng(4)
+    from scipy.signal import butter, sosfilt
+    a = sosfilt(butter(4, [0.5, 20], "band", fs=200, output="sos"), rng.standard_normal(2000)) * 3
+    r = simulate_seat(seat.parameter_matrix(), a, 200.0)
+    path = tmp_path_factory.mktemp("rec") / "rec.csv"
+    t = np.arange(a.size) / 200.0
+    np.savetxt(path, np.column_stack([t, a, r["seat_acc"][0], r["travel"][0]]), delimiter=",",
+               header="time,base_acc,seat_acc,travel", comments="", fmt="%.17g")
+    return path
+
+
+GOOD = """
+[problem]
+name = "t"
+kind = "optimize"
+[records]
+files = ["{rec}"]
+[objective]
+name = "wrms"
+weighting = "paper"
+[[constraints]]
+name = "travel_ratio"
+limit_m = 0.035
+max_ratio = 0.3333
+[parameters.fixed]
+m = 65.0
+[parameters.free]
+C_1 = {{ initial = 653.6, lower = 500, upper = 1100, unit = "N s/m" }}
+C_2 = {{ initial = 0.4295, lower = 0.1, upper = 0.6, unit = "kN s/m" }}
+"""
+
+
+def write(tmp_path, text):
+    p = tmp_path / "p.toml"
+    p.write_text(textwrap.dedent(text))
+    return p
+
+
+def test_good_definition_loads_with_units_and_evaluates(tmp_path, record_csv):
+    prob = load_problem(write(tmp_path, GOOD.format(rec=record_csv)))
+    assert prob.names == ("C_1", "C_2")
+    np.testing.assert_allclose(prob.lower, [500, 100])      # kN s/m converted to SI
+    np.testing.assert_allclose(prob.x0, [653.6, 429.5])
+    ev = prob.evaluate(np.array([[653.6, 429.5], [1100, 600]]))
+    assert ev.F.shape == (2,) and ev.G.shape == (2, 1)
+    # the objective is the paper-weighted RMS of an independent simulation at the same parameters
+    from tuner.signals.paper import paper_wrms
+    rec = prob.records[0]
+    sim = simulate_seat(seat.parameter_matrix(C_1=1100, C_2=600), rec.base_acc, rec.fs_hz)
+    assert ev.F[1] == pytest.approx(paper_wrms(sim["seat_acc"][0], rec.fs_hz), rel=1e-12)
+    assert ev.extras["travel_ratio"][1] == pytest.approx(np.std(sim["travel"][0]) / 0.035, rel=1e-12)
+
+
+@pytest.mark.parametrize("edit, key, words", [
+    (("name = \"wrms\"", "name = \"wrm\""), "objective.name", "did you mean 'wrms'"),
+    (("C_1 = {{", "C_9 = {{"), "parameters.free.C_9", "unknown parameter"),
+    (("lower = 500, upper = 1100", "lower = 1100, upper = 500"), "parameters.free.C_1", "swap"),
+    (("initial = 653.6", "initial = 1653.6"), "parameters.free.C_1.initial", "above its upper"),
+    (("unit = \"N s/m\"", "unit = \"N/m\""), "parameters.free.C_1", "unit"),
+    (("weighting = \"paper\"", "weighting = \"iso\""), "objective.weighting", "unknown weighting"),
+    (("max_ratio", "max_ration"), "constraints[0].max_ration", "did you mean 'max_ratio'"),
+    (("[records]", "[record]"), "record", "did you mean 'records'"),
+])
+def test_bad_definitions_name_the_key_and_the_fix(tmp_path, record_csv, edit, key, words):
+    text = GOOD.replace(*edit).format(rec=record_csv)
+    with pytest.raises(ProblemDefinitionError) as exc:
+        load_problem(write(tmp_path, text))
+    msg = str(exc.value)
+    assert f"key {key}" in msg and words in msg and "Fix:" in msg and "p.toml" in msg
+
+
+def test_table1_cs_defect_is_named(tmp_path, record_csv):
+    text = GOOD.replace('C_2 = {{ initial = 0.4295, lower = 0.1, upper = 0.6, unit = "kN s/m" }}',
+                        'C_s = {{ initial = 80, lower = 100, upper = 500, unit = "N s/m" }}').format(rec=record_csv)
+    with pytest.raises(ProblemDefinitionError) as exc:
+        load_problem(write(tmp_path, text))
+    msg = str(exc.value)
+    assert "below its lower bound" in msg and "Table 1 of paper 001" in msg and "initial = 100" in msg
+
+
+def test_missing_record_file_is_named(tmp_path):
+    with pytest.raises(ProblemDefinitionError) as exc:
+        load_problem(write(tmp_path, GOOD.format(rec="nowhere.csv")))
+    assert "records.files[0]" in str(exc.value) and "not found" in str(exc.value)
+
+
+def test_shipped_problems_load_and_state_the_cs_resolution():
+    from pathlib import Path
+    root = Path(__file__).resolve().parent.parent / "problems"
+    text = (root / "c1c2_identify.toml").read_text()
+    assert "initial 80" in text and "lower bound" in text
+    for name in ("c1c2_match.toml", "c1c2_identify.toml", "c1c2_identify_time.toml"):
+        prob = load_problem(root / name)
+        assert np.all(prob.lower <= prob.x0) and np.all(prob.x0 <= prob.upper)
+    ident = load_problem(root / "c1c2_identify.toml")
+    assert ident.names == ("K_s1", "K_s3", "K_b1", "K_b2", "C_s", "C_1", "C_2", "F_0")
+    assert ident.options["per_record"] and len(ident.records) == 3
+
+
+def test_failed_evaluations_are_penalised_not_fatal(tmp_path, record_csv):
+    prob = load_problem(write(tmp_path, GOOD.format(rec=record_csv)))
+    from dataclasses import replace
+    from tuner.problems.problem import FreeParameter
+    # C_2 = 1e-3 N s/m makes K_b/C_2 ~ 6e7 1/s: unstable for the fixed step
+    wide = replace(prob, free=(prob.free[0], FreeParameter("C_2", 429.5, 1e-3, 600, "N s/m")))
+    ev = wide.evaluate(np.array([[653.6, 1e-3], [653.6, 429.5]]))
+    assert ev.failed.tolist() == [True, False]
+    assert np.isinf(ev.F[0]) and np.isfinite(ev.F[1])

@@ -1,0 +1,147 @@
+"""Problem: a model and recordings wrapped as objective and constraint functions of free parameters.
+
+One vectorised hook, ``evaluate(X)``, takes a whole population X (N, n_free) in SI units and
+returns the objective (N,), constraint values (N, n_g; feasible when <= 0) and which rows failed
+(unstable or non-finite simulation). Failed rows get +inf objective and constraints, are counted,
+and never raise.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..models import seat
+from ..models.seat_simulator import simulate_seat
+from ..parallel import SerialBackend, split_rows
+
+
+@dataclass(frozen=True)
+class FreeParameter:
+    name: str
+    initial: float      # SI
+    lower: float        # SI
+    upper: float        # SI
+    unit: str           # SI unit
+    display_unit: str = ""   # the unit the problem file used, for reports
+
+    @property
+    def display_scale(self) -> float:
+        from ..units import to_si
+        return to_si(1.0, self.display_unit, self.unit) if self.display_unit else 1.0
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    F: np.ndarray            # (N,) objective
+    G: np.ndarray            # (N, n_g) constraint values, <= 0 feasible
+    failed: np.ndarray       # (N,) bool
+    extras: dict = field(default_factory=dict)   # e.g. travel ratio per row
+
+    @property
+    def feasible(self) -> np.ndarray:
+        return ~self.failed & np.all(self.G <= 0, axis=1)
+
+
+@dataclass(frozen=True)
+class Problem:
+    name: str
+    kind: str                          # "identify" | "optimize"
+    free: tuple                        # FreeParameter, ...
+    fixed: dict                        # name -> SI value of the other model parameters
+    records: tuple                     # Recording, ...
+    objective: object
+    objective_name: str
+    constraints: tuple = ()            # (name, constraint), ...
+    description: str = ""
+    source: str = "<python>"
+    options: dict = field(default_factory=dict)
+    model: str = "seat"
+
+    # ----- shape -----------------------------------------------------------------
+    @property
+    def names(self) -> tuple:
+        return tuple(p.name for p in self.free)
+
+    @property
+    def lower(self) -> np.ndarray:
+        return np.array([p.lower for p in self.free])
+
+    @property
+    def upper(self) -> np.ndarray:
+        return np.array([p.upper for p in self.free])
+
+    @property
+    def x0(self) -> np.ndarray:
+        return np.array([p.initial for p in self.free])
+
+    @property
+    def n_constraints(self) -> int:
+        return len(self.constraints)
+
+    def with_records(self, records) -> "Problem":
+        return replace(self, records=tuple(records))
+
+    def with_free(self, names) -> "Problem":
+        """The same problem with only ``names`` free; the others fixed at their initial value."""
+        keep = tuple(p for p in self.free if p.name in names)
+        fixed = dict(self.fixed)
+        fixed.update({p.name: p.initial for p in self.free if p.name not in names})
+        return replace(self, free=keep, fixed=fixed)
+
+    def full_parameters(self, X) -> np.ndarray:
+        """(N, n_free) -> (N, 9) model parameters in seat.PARAMETER_NAMES order."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        base = seat.parameter_matrix(self.fixed)
+        full = np.repeat(base, X.shape[0], axis=0)
+        for j, p in enumerate(self.free):
+            full[:, seat.PARAMETER_NAMES.index(p.name)] = X[:, j]
+        return full
+
+    def as_dict(self, x) -> dict:
+        full = self.full_parameters(x)[0]
+        return dict(zip(seat.PARAMETER_NAMES, map(float, full)))
+
+    # ----- evaluation --------------------------------------------------------------
+    def needed_outputs(self) -> tuple:
+        needs = set(self.objective.needs)
+        for _, con in self.constraints:
+            needs |= set(con.needs)
+        return tuple(sorted(needs))
+
+    def simulate(self, X, outputs=None, threads: int | None = None) -> list:
+        """Outputs of every row of X on every record: list (per record) of dict name -> (N, T)."""
+        full = self.full_parameters(X)
+        outputs = outputs or self.needed_outputs()
+        sims = []
+        for rec in self.records:
+            r = simulate_seat(full, rec.base_acc, rec.fs_hz, outputs=outputs, threads=threads,
+                              **self.options.get("simulator", {}))
+            sims.append(dict(r.outputs, _unstable=r.unstable))
+        return sims
+
+    def _evaluate_chunk(self, X, threads):
+        sims = self.simulate(X, threads=threads)
+        with np.errstate(all="ignore"):
+            F = np.asarray(self.objective(sims, self.records), dtype=float).reshape(-1)
+            G = np.column_stack([np.asarray(c(sims, self.records), dtype=float) for _, c in self.constraints]) \
+                if self.constraints else np.zeros((len(F), 0))
+            extras = {name: c.ratio(sims, self.records) for name, c in self.constraints if hasattr(c, "ratio")}
+        failed = ~np.isfinite(F) | ~np.all(np.isfinite(G), axis=1)
+        for sim in sims:
+            failed |= sim["_unstable"]
+        return F, G, failed, extras
+
+    def evaluate(self, X, backend=None) -> Evaluation:
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        backend = backend or SerialBackend()
+        chunks = split_rows(len(X), backend.jobs)
+        threads = 1 if backend.jobs > 1 or backend.name == "serial" else None
+        parts = backend.map(lambda s: self._evaluate_chunk(X[s], threads), chunks)
+        F = np.concatenate([p[0] for p in parts])
+        G = np.concatenate([p[1] for p in parts])
+        failed = np.concatenate([p[2] for p in parts])
+        extras = {k: np.concatenate([p[3][k] for p in parts]) for k in parts[0][3]}
+        F = np.where(failed, np.inf, F)
+        G = np.where(failed[:, None], np.inf, G)
+        return Evaluation(F=F, G=G, failed=failed, extras=extras)

@@ -1,0 +1,123 @@
+"""The identify and optimize runs behind the CLI: solve, polish, report, write results atomically."""
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from .parallel import make_backend
+from .solvers import get_solver
+from .solvers.result import OptimizationResult
+
+
+def _average_results(problem, results, backend) -> OptimizationResult:
+    """Table 3 of 001: identify on each record separately, then average the parameters."""
+    x = np.mean([r.x for r in results], axis=0)
+    ev = problem.evaluate(x[None], backend=backend)
+    first = results[0]
+    return replace(first, x=tuple(map(float, x)), f=float(ev.F[0]),
+                   constraints={n: float(ev.G[0, j]) for j, (n, _) in enumerate(problem.constraints)},
+                   feasible=bool(ev.feasible[0]), n_evaluations=sum(r.n_evaluations for r in results) + 1,
+                   n_failed=sum(r.n_failed for r in results), time_s=sum(r.time_s for r in results),
+                   message=f"average of per-record identifications ({len(results)} records), as Table 3 of 001",
+                   history=first.history,
+                   extras={**first.extras, "per_record": [{"record": rec.name, "x": list(r.x), "f": r.f}
+                                                          for rec, r in zip(problem.records, results)]})
+
+
+def solve(problem, solver: str = "ga", *, seed: int = 0, jobs: int = 1, progress=None, polish: bool = False,
+          solver_options: dict | None = None, checkpoint=None, resume: bool = False, x0=None):
+    """Run a solver (optionally per record and averaged, optionally polished by local search)."""
+    backend = make_backend(jobs)
+    opts = dict(problem.options.get("solver", {}).get(solver, {}))
+    opts.update(solver_options or {})
+    engine = get_solver(solver, **opts)
+    kwargs = dict(seed=seed, backend=backend, progress=progress, x0=x0)
+    if solver == "ga":
+        kwargs.update(checkpoint=checkpoint, resume=resume)
+    if problem.options.get("per_record") and len(problem.records) > 1:
+        parts = []
+        for k, rec in enumerate(problem.records):
+            sub = problem.with_records([rec])
+            kw = dict(kwargs)
+            if checkpoint:
+                kw["checkpoint"] = Path(f"{checkpoint}.{k}")
+            r = engine.solve(sub, **kw)
+            if polish:
+                r = _polish(sub, r, seed, backend)
+            parts.append(r)
+        return _average_results(problem, parts, backend)
+    result = engine.solve(problem, **kwargs)
+    if polish:
+        result = _polish(problem, result, seed, backend)
+    return result
+
+
+def _polish(problem, result, seed, backend):
+    local = get_solver("local").solve(problem, seed=seed, backend=backend, x0=np.array(result.x))
+    better = local if (local.feasible, -local.f) >= (result.feasible, -result.f) else result
+    return replace(better, solver=f"{result.solver}+local",
+                   n_evaluations=result.n_evaluations + local.n_evaluations,
+                   n_failed=result.n_failed + local.n_failed, time_s=result.time_s + local.time_s,
+                   history=result.history + tuple(dict(h, n_evaluations=h["n_evaluations"] + result.n_evaluations,
+                                                       best_f=h["best_scored"]) for h in local.history),
+                   message=f"{result.message}; polished by pattern search ({local.message})")
+
+
+def write_outputs(problem, result, out_dir, *, jobs: int = 1, identifiability=None, landscape_n: int = 31):
+    """result.json, summary.md and figures in out_dir (each written atomically)."""
+    from .io.atomic import atomic_write_text
+    from . import report
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    sections = []
+    payload = result.to_dict()
+    if identifiability is not None:
+        sections.append(("Identifiability", identifiability.to_markdown()))
+        payload["identifiability"] = identifiability.to_dict()
+    files = {"json": out / "result.json", "summary": out / "summary.md", "convergence": out / "convergence.png"}
+    if problem.kind == "optimize" and len(problem.free) == 2:
+        backend = make_backend(jobs)
+        grid = report.landscape(problem, n=landscape_n, backend=backend)
+        x_grid, f_grid = report.grid_optimum(*grid)
+        payload["grid"] = {"n": landscape_n, "best_x": x_grid.tolist(), "best_f": f_grid,
+                           "solver_vs_grid_pct": 100 * (result.f - f_grid) / f_grid}
+        sections.append(("Dense grid", f"{landscape_n} x {landscape_n} grid over the bounds: best feasible point "
+                         + ", ".join(f"{p.name} = {v:.1f} {p.unit}" for p, v in zip(problem.free, x_grid))
+                         + f", {problem.objective_name} = {f_grid:.6g}; solver is "
+                         f"{100 * (result.f - f_grid) / f_grid:+.3f} % from it."))
+        files["landscape"] = out / "landscape.png"
+        report.plot_landscape(problem, grid, files["landscape"],
+                              points=[("initial", problem.x0, "ws"), (f"{result.solver} optimum", result.x, "r*"),
+                                      ("grid optimum", x_grid, "c^")])
+    report.plot_convergence(result, files["convergence"])
+    atomic_write_text(files["json"], json.dumps(payload, indent=2))
+    atomic_write_text(files["summary"], report.summary_markdown(problem, result, sections))
+    return files
+
+
+def progress_printer(stream, problem, total_generations=None):
+    """A live progress line per generation/iteration on ``stream``."""
+    t0 = time.perf_counter()
+
+    def show(rec):
+        from .problems.objectives import UNITS
+        unit = UNITS.get(problem.objective_name, "-")
+        if "generation" in rec:
+            head = f"gen {rec['generation']}" + (f"/{total_generations}" if total_generations else "")
+        elif "stage" in rec:
+            head = f"stage {rec['stage']}"
+        else:
+            head = f"iter {rec.get('iteration', '?')}"
+        best = rec.get("best_f", rec.get("best_scored", rec.get("objective", float("nan"))))
+        feas = "" if "feasible" not in rec else ("feasible" if rec["feasible"] else "infeasible")
+        rate = rec.get("evaluations_per_s")
+        stream.write(f"  {head:>10}  best {problem.objective_name} = {best:.6g} {unit}  {feas:10}  "
+                     f"{rec.get('n_evaluations', '')} evals" + (f"  {rate:,.0f} eval/s" if rate else "")
+                     + f"  {time.perf_counter() - t0:6.1f} s\n")
+        stream.flush()
+    return show
