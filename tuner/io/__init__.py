@@ -1,4 +1,8 @@
 """Recordings in and out, judged at the door."""
 from .recording import Recording
+from .atomic import atomic_path, atomic_write_bytes, atomic_write_text
+from .load import load_recording, load_recordings
+from .save import save_recording_csv
 
-__all__ = ["Recording"]
+__all__ = ["Recording", "atomic_path", "atomic_write_bytes", "atomic_write_text",
+           "load_recording", "load_recordings", "save_recording_csv"]

@@ -10,19 +10,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..signals.paper import paper_wrms
+from ..signals.spectra import band_rms, third_octave_bands
+from ..signals.weighting import weighted_rms
 
 
 def _rms(a, axis=-1):
     return np.sqrt(np.mean(np.square(a), axis=axis))
-
-
-def weighted_rms(acc, fs_hz: float, weighting: str):
-    """Weighted RMS [m/s^2] along the last axis: 'paper' = Eq. 7-8 of 001, 'wk'/'wd' = ISO 2631-1."""
-    if weighting == "paper":
-        return paper_wrms(acc, fs_hz)
-    from ..signals.weighting import apply_weighting
-    return _rms(apply_weighting(acc, fs_hz, kind=weighting))
 
 
 def _transient(record, skip_s):
@@ -64,26 +57,6 @@ class TimeResidual:
         return total / len(records)
 
 
-def third_octave_edges(f_lo_hz: float, f_hi_hz: float) -> np.ndarray:
-    """Band edges [Hz] of the base-10 one-third-octave bands whose centres lie in [f_lo, f_hi]."""
-    n = np.arange(np.ceil(10 * np.log10(f_lo_hz) - 1e-9), np.floor(10 * np.log10(f_hi_hz) + 1e-9) + 1)
-    centres = 10.0 ** (n / 10)
-    return np.column_stack([centres * 10 ** (-1 / 20), centres * 10 ** (1 / 20)])
-
-
-def band_powers(acc, fs_hz: float, edges: np.ndarray) -> np.ndarray:
-    """Mean-square acceleration [(m/s^2)^2] in each band, from the periodogram (Parseval-exact)."""
-    a = np.asarray(acc, dtype=float)
-    n = a.shape[-1]
-    spec = np.abs(np.fft.rfft(a - a.mean(axis=-1, keepdims=True), axis=-1)) ** 2 * (2.0 / n ** 2)
-    f = np.fft.rfftfreq(n, 1.0 / fs_hz)
-    out = np.empty(a.shape[:-1] + (len(edges),))
-    for b, (lo, hi) in enumerate(edges):
-        sel = (f >= lo) & (f < hi)
-        out[..., b] = spec[..., sel].sum(axis=-1)
-    return out
-
-
 @dataclass(frozen=True)
 class LogPsd:
     """Mean squared level error over one-third-octave bands [dB^2], averaged over records:
@@ -98,9 +71,9 @@ class LogPsd:
         total = 0.0
         for sim, rec in zip(sims, records):
             k = _transient(rec, self.skip_s)
-            edges = third_octave_edges(self.f_lo_hz, min(self.f_hi_hz, rec.fs_hz / 2.5))
-            p_meas = band_powers(rec.seat_acc[k:], rec.fs_hz, edges)
-            p_sim = band_powers(sim["seat_acc"][:, k:], rec.fs_hz, edges)
+            bands = third_octave_bands(self.f_lo_hz, min(self.f_hi_hz, rec.fs_hz / 2.5))
+            p_meas = band_rms(rec.seat_acc[k:], rec.fs_hz, bands) ** 2
+            p_sim = band_rms(sim["seat_acc"][:, k:], rec.fs_hz, bands) ** 2
             with np.errstate(divide="ignore", invalid="ignore"):
                 err = 10 * np.log10(np.maximum(p_sim, 1e-300) / np.maximum(p_meas, 1e-300))
             total = total + np.mean(err ** 2, axis=-1)

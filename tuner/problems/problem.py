@@ -122,14 +122,24 @@ class Problem:
 
     def _evaluate_chunk(self, X, threads):
         sims = self.simulate(X, threads=threads)
+        # Rows that could not be integrated (flagged unstable, or diverged to inf/NaN) are zeroed so
+        # the objectives see finite signals; they are marked failed and penalised below.
+        broken = np.zeros(len(X), dtype=bool)
+        for sim in sims:
+            broken |= sim["_unstable"]
+            for name, arr in sim.items():
+                if name != "_unstable":
+                    broken |= ~np.all(np.isfinite(arr), axis=-1)
+        if broken.any():
+            for sim in sims:
+                for name in [n for n in sim if n != "_unstable"]:
+                    sim[name] = np.where(broken[:, None], 0.0, sim[name])
         with np.errstate(all="ignore"):
             F = np.asarray(self.objective(sims, self.records), dtype=float).reshape(-1)
             G = np.column_stack([np.asarray(c(sims, self.records), dtype=float) for _, c in self.constraints]) \
                 if self.constraints else np.zeros((len(F), 0))
             extras = {name: c.ratio(sims, self.records) for name, c in self.constraints if hasattr(c, "ratio")}
-        failed = ~np.isfinite(F) | ~np.all(np.isfinite(G), axis=1)
-        for sim in sims:
-            failed |= sim["_unstable"]
+        failed = broken | ~np.isfinite(F) | ~np.all(np.isfinite(G), axis=1)
         return F, G, failed, extras
 
     def evaluate(self, X, backend=None) -> Evaluation:

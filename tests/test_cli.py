@@ -1,0 +1,84 @@
+"""The `tuner` command run as a user runs it: subprocess, exit codes, files written."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+DATA = ROOT / "problems" / "data"
+
+
+def tuner(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "tuner.cli", *map(str, args)], capture_output=True, text=True,
+                          cwd=cwd or ROOT, timeout=600)
+
+
+def test_optimize_default_runs_the_bundled_match(tmp_path):
+    r = tuner("optimize", "--out", tmp_path, "--jobs", "2")
+    assert r.returncode == 0, r.stderr
+    assert "gen 10/10" in r.stderr and "eval/s" in r.stderr          # live progress
+    assert "C_1" in r.stdout and "N s/m" in r.stdout and "sigma(f_d)/[f_d]" in r.stdout
+    res = json.loads((tmp_path / "result.json").read_text())
+    assert res["problem"] == "c1c2_match" and res["feasible"] and res["n_evaluations"] == 1000
+    assert res["constraints"]["travel_ratio"] <= 0
+    assert abs(res["grid"]["solver_vs_grid_pct"]) < 1.0              # GA within 1 % of the dense grid
+    for name in ("summary.md", "landscape.png", "convergence.png"):
+        assert (tmp_path / name).stat().st_size > 0
+
+
+def test_same_seed_same_result_with_one_or_two_jobs(tmp_path):
+    outs = []
+    for jobs in (1, 2):
+        r = tuner("optimize", "--out", tmp_path / str(jobs), "--jobs", jobs, "--seed", 17, "--quiet")
+        assert r.returncode == 0, r.stderr
+        res = json.loads((tmp_path / str(jobs) / "result.json").read_text())
+        outs.append((res["x"], res["f"]))
+    assert outs[0] == outs[1]
+
+
+def test_bad_problem_file_exits_2_with_one_clear_message(tmp_path):
+    bad = tmp_path / "bad.toml"
+    text = (ROOT / "problems" / "c1c2_match.toml").read_text().replace("lower = 500", "lower = 1500")
+    bad.write_text(text.replace('"data/', f'"{DATA}/'))
+    r = tuner("optimize", bad, "--out", tmp_path / "o")
+    assert r.returncode == 2
+    assert "bad.toml" in r.stderr and "parameters.free.C_1" in r.stderr and "Fix:" in r.stderr
+    assert "Traceback" not in r.stderr
+    assert not (tmp_path / "o" / "result.json").exists()
+
+
+def test_wrong_kind_is_refused(tmp_path):
+    r = tuner("identify", ROOT / "problems" / "c1c2_match.toml", "--out", tmp_path)
+    assert r.returncode == 2 and "tuner optimize" in r.stderr
+
+
+def test_metrics_json_shape(tmp_path):
+    out = tmp_path / "m.json"
+    r = tuner("metrics", DATA / "highway_85kmh.csv", DATA / "gravel_60kmh.csv", "--json", out, "--weighting", "paper")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(out.read_text())
+    assert len(doc["files"]) == 2
+    f = doc["files"][0]
+    assert set(f) >= {"path", "fs_hz", "duration_s", "seat_acc", "base_acc", "seat"}
+    assert set(f["seat_acc"]) == {"peak", "rms", "wrms", "mtvv", "vdv", "evdv", "crest", "rmq"}
+    assert f["fs_hz"] == pytest.approx(200.0) and f["duration_s"] == pytest.approx(40.0)
+    # Table 6 "before", highway 85 km/h, is what the bundled data are calibrated to (paper weighting)
+    assert f["seat_acc"]["wrms"] == pytest.approx(0.59, rel=0.03)
+
+
+def test_metrics_bad_file_exits_2(tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time,base_accel,seat_acc\n0,1,2\n0.005,1,2\n")
+    r = tuner("metrics", bad)
+    assert r.returncode == 2 and "did you mean 'base_acc'" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_simulate_writes_a_recording(tmp_path):
+    out = tmp_path / "sim.csv"
+    r = tuner("simulate", DATA / "highway_85kmh.csv", "--set", "C_1=891.8", "C_2=329.5", "--out", out)
+    assert r.returncode == 0, r.stderr
+    assert out.read_text().count("\n") > 8000
+    r = tuner("simulate", DATA / "highway_85kmh.csv", "--set", "C_9=1", "--out", tmp_path / "x.csv")
+    assert r.returncode == 2 and "unknown seat parameter" in r.stderr
