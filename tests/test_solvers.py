@@ -100,3 +100,20 @@ def test_constrained_match_agrees_with_dense_grid(record, handling):
     for res in (ga, polished):
         assert res.feasible
         assert res.f <= f_grid * 1.01
+
+
+def test_least_squares_polish_recovers_eight_parameters_from_noisy_bundled_records():
+    """The time-domain residual pins the parameters (the bushings only as their series stiffness)."""
+    from tuner.problems.definition import load_problem
+    from tuner.models.seat import series_stiffness
+    prob = load_problem(Path(__file__).resolve().parent.parent / "problems" / "c1c2_identify_time.toml")
+    prob = prob.with_records([r.segment(0, 15) for r in prob.records])
+    truth = np.array([seat.DEFAULTS[n] for n in prob.names])
+    start = truth * np.array([1.15, 0.8, 1.1, 0.9, 1.3, 0.85, 1.2, 0.8])     # 10-30 % off
+    res = get_solver("local", method="least_squares").solve(prob, x0=start)
+    got = dict(zip(prob.names, res.x))
+    for name in ("K_s1", "K_s3", "C_s", "C_1", "C_2", "F_0"):
+        assert got[name] == pytest.approx(seat.DEFAULTS[name], rel=0.03), name
+    assert series_stiffness(got["K_b1"], got["K_b2"]) == pytest.approx(
+        series_stiffness(seat.DEFAULTS["K_b1"], seat.DEFAULTS["K_b2"]), rel=0.03)
+    assert res.f <= prob.evaluate(truth[None]).F[0] * (1 + 1e-3)     # fits as well as the truth (noise floor)

@@ -56,15 +56,21 @@ def solve(problem, solver: str = "ga", *, seed: int = 0, jobs: int = 1, progress
     return result
 
 
+def polish_method(problem) -> str:
+    """Least squares where the objective is a sum of squares without constraints, else pattern search."""
+    return "least_squares" if problem.has_residuals and not problem.n_constraints else "pattern"
+
+
 def _polish(problem, result, seed, backend):
-    local = get_solver("local").solve(problem, seed=seed, backend=backend, x0=np.array(result.x))
+    method = polish_method(problem)
+    local = get_solver("local", method=method).solve(problem, seed=seed, backend=backend, x0=np.array(result.x))
     better = local if (local.feasible, -local.f) >= (result.feasible, -result.f) else result
     return replace(better, solver=f"{result.solver}+local",
                    n_evaluations=result.n_evaluations + local.n_evaluations,
                    n_failed=result.n_failed + local.n_failed, time_s=result.time_s + local.time_s,
                    history=result.history + tuple(dict(h, n_evaluations=h["n_evaluations"] + result.n_evaluations,
                                                        best_f=h["best_scored"]) for h in local.history),
-                   message=f"{result.message}; polished by pattern search ({local.message})")
+                   message=f"{result.message}; polished by local search, {method} ({local.message})")
 
 
 def write_outputs(problem, result, out_dir, *, jobs: int = 1, identifiability=None, landscape_n: int = 31):

@@ -48,13 +48,18 @@ class TimeResidual:
     needs = ("seat_acc",)
     needs_measured = True
 
-    def __call__(self, sims, records):
-        total = 0.0
+    def residuals(self, sims, records):
+        """(N, M) residual vectors whose squared sum is this objective (for least-squares solvers)."""
+        parts = []
         for sim, rec in zip(sims, records):
             k = _transient(rec, self.skip_s)
             meas = rec.seat_acc[k:]
-            total = total + np.sum((sim["seat_acc"][:, k:] - meas) ** 2, axis=-1) / np.sum((meas - meas.mean()) ** 2)
-        return total / len(records)
+            scale = np.sqrt(np.sum((meas - meas.mean()) ** 2) * len(records))
+            parts.append((sim["seat_acc"][:, k:] - meas) / scale)
+        return np.concatenate(parts, axis=-1)
+
+    def __call__(self, sims, records):
+        return np.sum(self.residuals(sims, records) ** 2, axis=-1)
 
 
 @dataclass(frozen=True)

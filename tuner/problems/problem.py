@@ -142,6 +142,27 @@ class Problem:
         failed = broken | ~np.isfinite(F) | ~np.all(np.isfinite(G), axis=1)
         return F, G, failed, extras
 
+    @property
+    def has_residuals(self) -> bool:
+        """True when the objective is a sum of squared residuals (least-squares solvers can use it)."""
+        return hasattr(self.objective, "residuals")
+
+    def residuals(self, X, backend=None) -> np.ndarray:
+        """(N, M) residuals whose squared sums are the objective; rows that failed are NaN."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        backend = backend or SerialBackend()
+        threads = 1 if backend.jobs > 1 or backend.name == "serial" else None
+
+        def chunk(s):
+            sims = self.simulate(X[s], threads=threads)
+            r = np.asarray(self.objective.residuals(sims, self.records), dtype=float)
+            bad = np.zeros(len(r), dtype=bool)
+            for sim in sims:
+                bad |= sim["_unstable"]
+            r[bad] = np.nan
+            return r
+        return np.concatenate(backend.map(chunk, split_rows(len(X), backend.jobs)))
+
     def evaluate(self, X, backend=None) -> Evaluation:
         X = np.atleast_2d(np.asarray(X, dtype=float))
         backend = backend or SerialBackend()

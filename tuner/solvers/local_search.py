@@ -1,9 +1,9 @@
 """Gradient-free local search with bounds, alone or as a polish after the GA.
 
-Default method ``pattern``: a compass (generalised pattern) search in bound-scaled coordinates
-u = (x - lower)/(upper - lower) in [0, 1]^n. Each iteration polls the 2n points u +- s e_i in ONE
-batched evaluation (the simulator's strength) and moves to the best improving poll point; when no
-poll point improves, the step halves. It stops when s < ``min_step`` or the evaluation budget is
+Default method ``pattern``: a pattern search in bound-scaled coordinates
+u = (x - lower)/(upper - lower) in [0, 1]^n on a rotating basis (see ``_adaptive_pattern``). Each
+iteration polls 2n + 1 points in ONE batched evaluation (the simulator's strength) and moves to the
+best improving one; when none improves, the steps halve. It stops when s < ``min_step`` or the evaluation budget is
 spent. Constraints: feasibility first (any feasible point beats any infeasible one; infeasible
 points rank by their total violation), so a polish that starts feasible ends feasible; an exterior
 penalty would let it settle slightly outside the constraint. ``nelder-mead`` and ``powell`` run
@@ -31,14 +31,15 @@ def feasibility_first(F, G):
 
 @dataclass(frozen=True)
 class LocalSearchOptions:
-    method: str = "pattern"        # "pattern" | "nelder-mead" | "powell"
+    method: str = "pattern"        # "pattern" | "nelder-mead" | "powell" | "least_squares"
     initial_step: float = 0.1      # fraction of each bound range
     min_step: float = 1e-4         # fraction of each bound range
-    max_evaluations: int = 2000
+    max_evaluations: int = 4000
 
     def __post_init__(self):
-        if self.method not in ("pattern", "nelder-mead", "powell"):
-            raise ValueError(f"local search method must be 'pattern', 'nelder-mead' or 'powell', got {self.method!r}")
+        if self.method not in ("pattern", "nelder-mead", "powell", "least_squares"):
+            raise ValueError(f"local search method must be 'pattern', 'nelder-mead', 'powell' or 'least_squares', "
+                             f"got {self.method!r}")
 
 
 class LocalSearch:
@@ -48,6 +49,94 @@ class LocalSearch:
 
     def __init__(self, options: LocalSearchOptions | None = None, **kw):
         self.options = options or LocalSearchOptions(**kw)
+
+    def _adaptive_pattern(self, u, f_u, score, counters, history, progress):
+        """Batched pattern search on a rotating orthonormal basis (Rosenbrock's rotation).
+
+        Each iteration polls u +- s_i d_i for every direction d_i, plus the extrapolated pattern
+        move u + (u - u_previous), in one batched evaluation. A successful direction doubles its
+        step, a failed iteration halves all steps; when an iteration fails after progress, the basis
+        is re-orthogonalised (Gram-Schmidt) along the accumulated successful moves, so the search
+        turns into the curved, correlated valleys that parameter identification produces.
+        """
+        opts = self.options
+        n = len(u)
+        basis = np.eye(n)
+        steps = np.full(n, opts.initial_step)
+        moved = np.zeros(n)               # accumulated successful displacement per direction
+        u_prev = u.copy()
+        it = 0
+        while np.max(steps) >= opts.min_step:
+            if counters["n_eval"] + 2 * n + 1 > opts.max_evaluations:
+                return u, f_u, "max_evaluations", f"evaluation budget {opts.max_evaluations} used"
+            offsets = np.vstack([steps[:, None] * basis, -steps[:, None] * basis])
+            polls = np.vstack([u + offsets, (u + (u - u_prev))[None]])
+            polls = np.clip(polls, 0.0, 1.0)
+            f_p, _ = score(polls)
+            best = int(np.argmin(f_p))
+            if f_p[best] < f_u:
+                u_prev = u
+                if best < 2 * n:
+                    i = best % n
+                    moved[i] += steps[i] * (1 if best < n else -1)
+                    steps[i] *= 2.0
+                else:                       # pattern move: credit it to the basis by projection
+                    moved += basis @ (polls[best] - u)
+                u, f_u = polls[best], float(f_p[best])
+            else:
+                u_prev = u
+                steps *= 0.5
+                if np.count_nonzero(moved) and np.linalg.norm(moved) > 0:
+                    basis = _rotate(basis, moved)
+                    moved[:] = 0.0
+            it += 1
+            rec = {"iteration": it, "n_evaluations": counters["n_eval"], "best_scored": f_u,
+                   "step": float(np.max(steps))}
+            history.append(rec)
+            if progress:
+                progress(rec)
+        return u, f_u, "converged", f"pattern steps below {opts.min_step} of the bound range"
+
+    def _least_squares(self, problem, u, backend, counters, history, progress):
+        """Trust-region reflective least squares (scipy) on the objective's residual vector, for
+        sum-of-squares objectives such as the time-domain residual. Not gradient-free: the Jacobian is
+        taken by forward differences, all n + 1 points of it in one batched simulation."""
+        from scipy.optimize import least_squares
+        if not problem.has_residuals or problem.n_constraints:
+            raise ValueError(f"least_squares needs an unconstrained sum-of-squares objective (time_residual); "
+                             f"{problem.objective_name!r} is not one: use method 'pattern'")
+        opts = self.options
+        lo, span = problem.lower, problem.upper - problem.lower
+        h = 1e-6
+        cache = {}
+
+        def batch(U):
+            r = problem.residuals(lo + np.clip(U, 0, 1) * span, backend=backend)
+            counters["n_eval"] += len(U)
+            return np.where(np.isfinite(r), r, 1e3)
+
+        def fun(uu):
+            key = uu.tobytes()
+            if key not in cache:
+                cache.clear()
+                pts = np.vstack([uu, uu + h * np.eye(len(uu)) * np.where(uu + h > 1, -1, 1)[:, None]])
+                cache[key] = batch(pts)
+            rec = {"iteration": len(history) + 1, "n_evaluations": counters["n_eval"],
+                   "best_scored": float(np.sum(cache[key][0] ** 2))}
+            history.append(rec)
+            if progress:
+                progress(rec)
+            return cache[key][0]
+
+        def jac(uu):
+            fun(uu)
+            r = cache[uu.tobytes()]
+            sign = np.where(uu + h > 1, -1, 1)
+            return ((r[1:] - r[0]) / (h * sign[:, None])).T
+
+        res = least_squares(fun, u, jac=jac, bounds=(0.0, 1.0), method="trf", x_scale="jac",
+                            max_nfev=max(10, opts.max_evaluations // (len(u) + 1)), xtol=1e-10, ftol=1e-12)
+        return np.clip(res.x, 0, 1), ("converged" if res.success else "max_evaluations"), str(res.message)
 
     def solve(self, problem, *, seed: int = 0, backend=None, progress=None, x0=None, **_) -> OptimizationResult:
         opts = self.options
@@ -70,28 +159,9 @@ class LocalSearch:
         f_u = float(f_u[0])
         status, message = "converged", ""
         if opts.method == "pattern":
-            n = len(u)
-            step = opts.initial_step
-            directions = np.vstack([np.eye(n), -np.eye(n)])
-            it = 0
-            while step >= opts.min_step:
-                if counters["n_eval"] + 2 * n > opts.max_evaluations:
-                    status, message = "max_evaluations", f"evaluation budget {opts.max_evaluations} used"
-                    break
-                polls = np.clip(u + step * directions, 0.0, 1.0)
-                f_p, _ = score(polls)
-                best = int(np.argmin(f_p))
-                if f_p[best] < f_u:
-                    u, f_u = polls[best], float(f_p[best])
-                else:
-                    step *= 0.5
-                it += 1
-                rec = {"iteration": it, "n_evaluations": counters["n_eval"], "best_scored": f_u, "step": step}
-                history.append(rec)
-                if progress:
-                    progress(rec)
-            if not message:
-                message = f"pattern step below {opts.min_step} of the bound range"
+            u, f_u, status, message = self._adaptive_pattern(u, f_u, score, counters, history, progress)
+        elif opts.method == "least_squares":
+            u, status, message = self._least_squares(problem, u, backend, counters, history, progress)
         else:
             from scipy.optimize import minimize
 
@@ -118,3 +188,25 @@ class LocalSearch:
             time_s=time.perf_counter() - start, seed=seed, status=status, message=message,
             history=tuple(history),
             extras={"options": asdict(opts), **{k: float(v[0]) for k, v in final.extras.items()}})
+
+
+def _rotate(basis, moved):
+    """Rosenbrock's rotation: new orthonormal basis whose first vector is the total successful move."""
+    n = len(moved)
+    a = np.array([basis[i:].T @ moved[i:] if np.any(moved[i:]) else basis[i] for i in range(n)])
+    out = []
+    for vec in a:
+        for q in out:
+            vec = vec - (vec @ q) * q
+        norm = np.linalg.norm(vec)
+        if norm < 1e-12:
+            continue
+        out.append(vec / norm)
+    for e in np.eye(n):                # fill up if moves were linearly dependent
+        if len(out) == n:
+            break
+        for q in out:
+            e = e - (e @ q) * q
+        if np.linalg.norm(e) > 1e-8:
+            out.append(e / np.linalg.norm(e))
+    return np.array(out)
