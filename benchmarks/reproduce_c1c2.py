@@ -1,0 +1,364 @@
+"""Reproduce the C1/C2 story of paper 001 end to end: identification (Table 3), validation (Table 4),
+sensitivity (Table 5), damping match (section 3.2) and verification (Table 6), each beside the paper.
+
+    python benchmarks/reproduce_c1c2.py              # -> results/c1c2.md, c1c2.json, c1c2_*.png
+    python benchmarks/reproduce_c1c2.py --quick --out DIR    # shortened (tests)
+
+Our records are SYNTHETIC field measurements (problems/data/README.md): the "truth" seat that made
+them is the 001 model with Table 3's parameters, so where the paper compares with a real seat we
+compare with that generator. Nothing here is tuned to land on the paper's figures.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from tuner import report  # noqa: E402
+from tuner.analysis.identifiability import identifiability_report  # noqa: E402
+from tuner.analysis.sensitivity import PAPER_TABLE5, sensitivity  # noqa: E402
+from tuner.io.atomic import atomic_write_text  # noqa: E402
+from tuner.io.load import load_recording  # noqa: E402
+from tuner.models import seat  # noqa: E402
+from tuner.models.seat_simulator import simulate_seat  # noqa: E402
+from tuner.parallel import make_backend  # noqa: E402
+from tuner.problems.definition import load_problem  # noqa: E402
+from tuner.runs import solve  # noqa: E402
+from tuner.signals.paper import paper_wrms  # noqa: E402
+from tuner.solvers import get_solver  # noqa: E402
+
+DATA = ROOT / "problems" / "data"
+HIGHWAY = ("highway_65kmh", "highway_75kmh", "highway_85kmh")
+GRAVEL = ("gravel_40kmh", "gravel_50kmh", "gravel_60kmh")
+EQ6 = ("K_s1", "K_s3", "K_b1", "K_b2", "C_s", "C_1", "C_2", "F_0")
+PAPER_UNIT = {p.name: (p.paper_unit, p.paper_scale) for p in seat.SEAT_PARAMETERS}
+
+# Paper 001's numbers, in its units.
+TABLE3 = {"K_s1": (17.1, 17.5, 17.3, 17.3), "K_s3": (9354.8, 9359.2, 9351.6, 9355.2),
+          "K_b1": (119.3, 120.4, 118.6, 119.4), "K_b2": (116.8, 119.5, 119.3, 118.5),
+          "C_s": (104.2, 101.1, 102.7, 102.7), "C_1": (651.7, 656.3, 652.8, 653.6),
+          "C_2": (431.5, 427.8, 429.3, 429.5), "F_0": (13.9, 11.2, 13.2, 12.8)}    # 65, 75, 85, average
+TABLE4 = {"gravel_40kmh": (1.87, 1.76, -5.88), "gravel_50kmh": (2.26, 2.14, -5.31),
+          "gravel_60kmh": (2.75, 2.96, 7.64)}                                     # measured, simulated, %
+TABLE6 = {"gravel_40kmh": (1.71, 1.52, 11.1), "gravel_50kmh": (1.97, 1.80, 8.6), "gravel_60kmh": (2.03, 1.86, 8.4),
+          "highway_65kmh": (0.51, 0.45, 11.8), "highway_75kmh": (0.56, 0.50, 12.0),
+          "highway_85kmh": (0.59, 0.53, 10.2)}                                    # before, after, reduction %
+PAPER_MATCH = {"C_1": 891.8, "C_2": 329.5, "ratio": 2.71, "ratio_before": 1.52}
+ORIGINAL = {"C_1": 653.6, "C_2": 429.5}
+
+
+def rms(a):
+    return float(np.sqrt(np.mean(np.square(a))))
+
+
+def in_paper_units(name, value):
+    unit, scale = PAPER_UNIT[name]
+    return value / scale, unit
+
+
+def stage_identify(args, log):
+    """Table 3: per speed with Eq. 5 and the Table 2 GA, averaged; and a time-domain fit + polish."""
+    out = {}
+    paper_way = load_problem(ROOT / "problems" / "c1c2_identify.toml")
+    time_way = load_problem(ROOT / "problems" / "c1c2_identify_time.toml")
+    if args.quick:
+        paper_way = paper_way.with_records([r.segment(0, args.quick_s) for r in paper_way.records])
+        time_way = time_way.with_records([r.segment(0, args.quick_s) for r in time_way.records])
+    ga_opts = {"generations": 3} if args.quick else {}
+    t = time.perf_counter()
+    res_paper = solve(paper_way, "ga", seed=args.seed, jobs=args.jobs, solver_options=ga_opts)
+    out["paper_way"] = {"result": res_paper.to_dict(), "time_s": time.perf_counter() - t}
+    log(f"identification, Eq. 5 per speed + average: {time.perf_counter() - t:.1f} s")
+    t = time.perf_counter()
+    res_time = solve(time_way, "ga", seed=args.seed, jobs=args.jobs, polish=True, solver_options=ga_opts)
+    out["time_way"] = {"result": res_time.to_dict(), "time_s": time.perf_counter() - t}
+    log(f"identification, time-domain GA + least-squares polish: {time.perf_counter() - t:.1f} s")
+    t = time.perf_counter()
+    ident = identifiability_report(time_way, res_time.x)
+    out["identifiability"] = ident.to_dict()
+    out["identifiability_markdown"] = ident.to_markdown()
+    out["identifiability_summary"] = ident.summary
+    log(f"identifiability: {time.perf_counter() - t:.1f} s")
+    truth_rms = paper_way.evaluate(np.array([[seat.DEFAULTS[n] for n in paper_way.names]])).F[0]
+    truth_time = time_way.evaluate(np.array([[seat.DEFAULTS[n] for n in time_way.names]])).F[0]
+    out["objective_at_truth"] = {"rms_match": float(truth_rms), "time_residual": float(truth_time)}
+    return out, res_paper, res_time, paper_way, time_way
+
+
+def stage_validate(args, records, identified):
+    """Table 4: gravel records simulated with the identified parameters, first 15 s as in 001."""
+    rows = []
+    seconds = min(15.0, args.quick_s) if args.quick else 15.0
+    for name in GRAVEL:
+        rec = records[name].segment(0, seconds)
+        row = {"record": name, "seconds": seconds, "measured_rms": rms(rec.seat_acc), "paper": TABLE4[name]}
+        for label, params in identified.items():
+            sim = simulate_seat(seat.parameter_matrix(params), rec.base_acc, rec.fs_hz, outputs=("seat_acc",))
+            s = rms(sim["seat_acc"][0])
+            row[label] = {"simulated_rms": s, "deviation_pct": 100 * (s - row["measured_rms"]) / row["measured_rms"]}
+        rows.append(row)
+    return rows
+
+
+def stage_match(args, params, log, out_dir):
+    """Section 3.2: C_1, C_2 on highway 85 km/h by every solver and a dense grid."""
+    prob = load_problem(ROOT / "problems" / "c1c2_match.toml")
+    fixed = {k: v for k, v in params.items() if k not in ("C_1", "C_2")}
+    prob = replace(prob, fixed=fixed)
+    if args.quick:
+        prob = prob.with_records([r.segment(0, args.quick_s) for r in prob.records])
+    backend = make_backend(args.jobs)
+    t = time.perf_counter()
+    n = 21 if args.quick else 61
+    grid = report.landscape(prob, n=n, backend=backend)
+    x_grid, f_grid = report.grid_optimum(*grid)
+    grid_time = time.perf_counter() - t
+    log(f"dense {n} x {n} grid: {grid_time:.1f} s")
+    solvers = {}
+    runs = [("ga", {}, None), ("local", {}, None), ("collocation", {}, None)]
+    if args.quick:
+        runs = [("ga", {"generations": 3}, None), ("local", {}, None)]
+    ga_x = None
+    for name, opts, _ in runs:
+        t = time.perf_counter()
+        try:
+            res = get_solver(name, **opts).solve(prob, seed=args.seed, backend=backend)
+        except Exception as exc:  # report, never hide, a solver failure
+            solvers[name] = {"error": f"{type(exc).__name__}: {exc}"}
+            log(f"  {name}: FAILED {exc}")
+            continue
+        solvers[name] = _match_row(res, f_grid, time.perf_counter() - t)
+        if name == "ga":
+            ga_x = np.array(res.x)
+        log(f"  {name}: C_1 = {res.x[0]:.1f}, C_2 = {res.x[1]:.1f} N s/m, wRMS = {res.f:.5f} m/s^2, "
+            f"{time.perf_counter() - t:.1f} s")
+    if not args.quick and ga_x is not None:
+        t = time.perf_counter()
+        try:
+            res = get_solver("collocation").solve(prob, seed=args.seed, backend=backend, x0=ga_x)
+            solvers["collocation (warm start from ga)"] = _match_row(res, f_grid, time.perf_counter() - t)
+        except Exception as exc:
+            solvers["collocation (warm start from ga)"] = {"error": f"{type(exc).__name__}: {exc}"}
+    paper_point = np.array([PAPER_MATCH["C_1"], PAPER_MATCH["C_2"]])
+    ev = prob.evaluate(np.vstack([paper_point, [ORIGINAL["C_1"], ORIGINAL["C_2"]]]), backend=backend)
+    best_name = min((k for k in solvers if "error" not in solvers[k]), key=lambda k: solvers[k]["f"])
+    best_x = solvers[best_name]["x"]
+    fig = out_dir / ("c1c2_landscape.png" if not args.quick else "landscape.png")
+    report.plot_landscape(prob, grid, fig, points=[
+        ("original damper (653.6, 429.5)", (ORIGINAL["C_1"], ORIGINAL["C_2"]), "ws"),
+        ("paper's optimum (891.8, 329.5)", paper_point, "mD"),
+        (f"tuner optimum ({best_name})", best_x, "r*"),
+        ("grid optimum", x_grid, "c^")])
+    return {"grid": {"n": n, "x": x_grid.tolist(), "f": f_grid, "time_s": grid_time},
+            "solvers": solvers, "best": best_name, "figure": fig.name,
+            "paper_point": {"f": float(ev.F[0]), "travel_ratio": float(ev.extras["travel_ratio"][0])},
+            "original": {"f": float(ev.F[1]), "travel_ratio": float(ev.extras["travel_ratio"][1])},
+            "fixed_params": fixed}, prob
+
+
+def _match_row(res, f_grid, seconds):
+    return {"x": list(res.x), "f": res.f, "ratio": res.x[0] / res.x[1], "feasible": res.feasible,
+            "constraints": res.constraints, "vs_grid_pct": 100 * (res.f - f_grid) / f_grid,
+            "n_evaluations": res.n_evaluations, "time_s": seconds, "message": res.message}
+
+
+def stage_verify(records, c1c2_tuner, args):
+    """Table 6: the 'bench' is the generator's seat (Table 3) with the new damper, on every condition."""
+    rows = []
+    for name in HIGHWAY + GRAVEL:
+        rec = records[name]
+        if args.quick:
+            rec = rec.segment(0, args.quick_s)
+        before = float(paper_wrms(rec.seat_acc, rec.fs_hz))
+        P = np.vstack([seat.parameter_matrix(C_1=c1c2_tuner[0], C_2=c1c2_tuner[1]),
+                       seat.parameter_matrix(C_1=PAPER_MATCH["C_1"], C_2=PAPER_MATCH["C_2"]),
+                       seat.parameter_matrix()])
+        sim = simulate_seat(P, rec.base_acc, rec.fs_hz, outputs=("seat_acc", "travel"))
+        w = paper_wrms(sim["seat_acc"], rec.fs_hz)
+        rows.append({"record": name, "before_measured": before, "before_model": float(w[2]),
+                     "after_tuner": float(w[0]), "after_paper_c1c2": float(w[1]),
+                     "reduction_tuner_pct": 100 * (before - w[0]) / before,
+                     "reduction_paper_c1c2_pct": 100 * (before - w[1]) / before,
+                     "travel_ratio_after": float(np.std(sim["travel"][0]) / 0.035),
+                     "paper": TABLE6[name]})
+    return rows
+
+
+# ----------------------------------------------------------------------------------------------------
+def markdown(doc, args) -> str:
+    L = ["# Paper 001 reproduced: identification, validation, sensitivity, damping match, verification", "",
+         "Made by `benchmarks/reproduce_c1c2.py` (do not edit by hand). **Our records are synthetic** field "
+         "measurements (problems/data/README.md): an ISO 8608 road and a 5-DOF truck make the cab floor, and the "
+         "001 seat with Table 3's parameters plus 0.5 % sensor noise makes the seat acceleration. So where the paper "
+         "compares against a real seat and bench, we compare against that generator, whose truth we know.", "",
+         f"Seed {args.seed}, {args.jobs} workers; total time {doc['time_s']['total']:.1f} s.", ""]
+    ident = doc["identify"]
+    rp, rt = ident["paper_way"]["result"], ident["time_way"]["result"]
+    per = rp["extras"].get("per_record", [])
+    L += ["## 1. Identification (Table 3)", "",
+          "Eq. 5 (one RMS number per record), Table 1 bounds, Table 2 island GA (10 x 10 x 10 = 1000 evaluations), "
+          "each highway speed alone, then averaged — as the paper did; and once more with the time-domain residual "
+          "over all three records (GA, then least-squares polish).", "",
+          "| parameter | unit | tuner Eq. 5: 65 | 75 | 85 | average | tuner time-domain | truth (generator) | paper average |",
+          "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+    names = rp["names"]
+    for j, n in enumerate(names):
+        unit = PAPER_UNIT[n][0]
+        cells = [f"{in_paper_units(n, r['x'][j])[0]:.4g}" for r in per] + ["-"] * (3 - len(per))
+        L.append(f"| {n} | {unit} | " + " | ".join(cells) +
+                 f" | {in_paper_units(n, rp['x'][j])[0]:.4g} | {in_paper_units(n, rt['x'][j])[0]:.4g} | "
+                 f"{in_paper_units(n, seat.DEFAULTS[n])[0]:.4g} | {TABLE3[n][3]:.4g} |")
+    kb = lambda x: seat.series_stiffness(x[2], x[3]) / 1e3  # noqa: E731
+    L += [f"| K_b (series) | kN/m | " + " | ".join(f"{kb(r['x']):.4g}" for r in per) +
+          f" | {kb(rp['x']):.4g} | {kb(rt['x']):.4g} | {kb([0, 0, seat.DEFAULTS['K_b1'], seat.DEFAULTS['K_b2']]):.4g} | "
+          f"{seat.series_stiffness(119.4, 118.5):.4g} |", "",
+          f"Objective values: Eq. 5 per speed " + ", ".join(f"{r['f']:.2e}" for r in per) +
+          f" (m/s²)² (paper: 1.2e-5, 8e-6, 4e-6); time-domain residual {rt['f']:.4e} (−) against "
+          f"{ident['objective_at_truth']['time_residual']:.4e} at the generator's truth (the noise floor).", "",
+          "Differences, honestly:",
+          "- The paper's Table 3 agrees with itself across speeds to ±2 %; ours with Eq. 5 scatter widely. One RMS "
+          "number per record cannot pin eight parameters (rank ≤ 1 per record, see below): the GA stops wherever "
+          "the RMS happens to match, so the paper's tight agreement cannot come from Eq. 5 alone.",
+          "- The time-domain fit recovers the generator's parameters (within the noise) except K_b1 and K_b2 "
+          "separately; their series stiffness K_b is recovered, and it is all the data can show.",
+          "- Our truth *is* Table 3 (the generator), so 'tuner vs paper' here measures recovery, not agreement with "
+          "a real seat.", "", "### Identifiability", "", ident["identifiability_markdown"], ""]
+    L += ["## 2. Validation (Table 4)", "",
+          "Gravel records simulated with the identified parameters (first 15 s, as the paper), unweighted RMS "
+          "seat acceleration [m/s²].", "",
+          "| record | measured (ours) | simulated, Eq. 5 params | dev. | simulated, time-domain params | dev. | "
+          "paper measured | paper simulated | paper dev. |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for row in doc["validate"]:
+        p = row["paper"]
+        L.append(f"| {row['record']} | {row['measured_rms']:.3f} | {row['eq5']['simulated_rms']:.3f} | "
+                 f"{row['eq5']['deviation_pct']:+.2f} % | {row['time']['simulated_rms']:.3f} | "
+                 f"{row['time']['deviation_pct']:+.2f} % | {p[0]:.2f} | {p[1]:.2f} | {p[2]:+.2f} % |")
+    L += ["", "Our 'measured' gravel RMS differs from the paper's (1.87-2.75 m/s²) because our records are calibrated "
+          "to Table 6's *weighted* RMS, not to Table 4's unweighted values. The time-domain parameters validate "
+          "within the sensor noise because the generator has no effect the model lacks; the paper's ±5-8 % is what "
+          "a real seat adds (see the sim-to-real diagnosis, `tuner diagnose`).", ""]
+    sens = doc["sensitivity"]
+    L += ["## 3. Sensitivity (Table 5, Fig. 7)", "",
+          "S of Eq. 10 as printed (square root of the mean of |S+| and |S−|) at the time-domain identified "
+          "parameters, paper weighting, all six conditions; the paper's average beside. Figure: `c1c2_sensitivity.png`.", "",
+          sens["markdown"], "",
+          f"Ranking, tuner: {' > '.join(sens['ranking'])}; paper: {' > '.join(sens['paper_ranking'])}.", "",
+          "Differences: our conditions are synthetic and the cubic term's and friction's sensitivities depend on "
+          "the excitation amplitude; the paper's table is nearly identical across conditions (to ±0.005), which "
+          "ours is not for K_s3 and F_0 (highway vs gravel amplitudes differ by 3-4x).", ""]
+    m = doc["match"]
+    L += ["## 4. Damping match (section 3.2)", "",
+          "Highway 85 km/h, Eq. 13 bounds, σ(f_d)/[f_d] ≤ 1/3 with [f_d] = 35 mm, paper weighting; the other "
+          "parameters at the time-domain identified values. Figure: `c1c2_landscape.png`.", "",
+          "| solver | C_1 [N s/m] | C_2 [N s/m] | C_1/C_2 | wRMS [m/s²] | vs grid | σ(f_d)/[f_d] | feasible | "
+          "evaluations | time [s] |", "|---|---:|---:|---:|---:|---:|---:|---|---:|---:|"]
+    for name, row in m["solvers"].items():
+        if "error" in row:
+            L.append(f"| {name} | failed: {row['error']} | | | | | | | | |")
+            continue
+        ratio = row["constraints"].get("travel_ratio", float("nan")) + 1 / 3
+        L.append(f"| {name} | {row['x'][0]:.1f} | {row['x'][1]:.1f} | {row['ratio']:.2f} | {row['f']:.5f} | "
+                 f"{row['vs_grid_pct']:+.3f} % | {ratio:.3f} | {row['feasible']} | {row['n_evaluations']} | "
+                 f"{row['time_s']:.2f} |")
+    g = m["grid"]
+    L += [f"| dense grid {g['n']} x {g['n']} | {g['x'][0]:.1f} | {g['x'][1]:.1f} | {g['x'][0] / g['x'][1]:.2f} | "
+          f"{g['f']:.5f} | 0 | | | {g['n'] ** 2} | {g['time_s']:.2f} |",
+          f"| paper's optimum on our data | 891.8 | 329.5 | 2.71 | {m['paper_point']['f']:.5f} | "
+          f"{100 * (m['paper_point']['f'] - g['f']) / g['f']:+.3f} % | {m['paper_point']['travel_ratio']:.3f} | | | |",
+          f"| original damper | 653.6 | 429.5 | 1.52 | {m['original']['f']:.5f} | "
+          f"{100 * (m['original']['f'] - g['f']) / g['f']:+.3f} % | {m['original']['travel_ratio']:.3f} | | | |", ""]
+    best = m["solvers"][m["best"]]
+    L += [_match_sentence(best, m), ""]
+    L += ["## 5. Verification (Table 6)", "",
+          "Weighted RMS (paper weighting) before = the bundled 'measured' seat acceleration; after = the generator's "
+          "seat (our 'bench') with tuner's C_1, C_2, and with the paper's C_1, C_2, on every condition.", "",
+          "| condition | before [m/s²] | after, tuner C1/C2 | reduction | after, paper C1/C2 | reduction | "
+          "paper before | paper after | paper reduction |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for row in doc["verify"]:
+        p = row["paper"]
+        L.append(f"| {row['record']} | {row['before_measured']:.3f} | {row['after_tuner']:.3f} | "
+                 f"{row['reduction_tuner_pct']:.1f} % | {row['after_paper_c1c2']:.3f} | "
+                 f"{row['reduction_paper_c1c2_pct']:.1f} % | {p[0]:.2f} | {p[1]:.2f} | {p[2]:.1f} % |")
+    red = [r["reduction_tuner_pct"] for r in doc["verify"]]
+    L += ["", f"tuner's damper lowers the weighted RMS by {min(red):.1f}-{max(red):.1f} % (paper: 8.4-12.0 %). "
+          "The size of the gain is set by how much of the cab-floor energy sits near the seat's 2.6 Hz resonance "
+          "versus above it, i.e. by our synthetic truck and road, which are documented estimates, not the paper's "
+          "truck: a real 10 % gain needs a real excitation spectrum to confirm.", ""]
+    t = doc["time_s"]
+    L += ["## 6. Time", "", "| stage | time [s] |", "|---|---:|"] + \
+         [f"| {k} | {v:.1f} |" for k, v in t.items()] + [""]
+    return "\n".join(L)
+
+
+def _match_sentence(best, m):
+    c1, c2 = best["x"]
+    d1, d2 = c1 - PAPER_MATCH["C_1"], c2 - PAPER_MATCH["C_2"]
+    gain = 100 * (m["original"]["f"] - best["f"]) / m["original"]["f"]
+    return (f"tuner's optimum ({c1:.1f}, {c2:.1f}) N s/m lies {d1:+.1f} / {d2:+.1f} N s/m from the paper's "
+            f"(891.8, 329.5), ratio {c1 / c2:.2f} vs 2.71; on our data it lowers wRMS by {gain:.1f} % from the "
+            f"original damper, and the paper's point is {100 * (m['paper_point']['f'] - best['f']) / best['f']:+.2f} % "
+            "worse than ours. The optimum moves with the excitation spectrum (our synthetic truck and road), "
+            "so agreement in direction (more rebound damping) matters more than in the digits; the travel "
+            "constraint is far from active on the highway (σ(f_d) about 2-3 mm of the 11.7 mm allowed), as it "
+            "must have been in the paper too unless its seat moved much more than ours.")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=ROOT / "results")
+    ap.add_argument("--seed", type=int, default=2026)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--quick", action="store_true", help="shortened records and budgets, for tests")
+    ap.add_argument("--quick-s", type=float, default=8.0)
+    args = ap.parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    log = lambda msg: print(f"[{time.perf_counter() - t0:6.1f} s] {msg}", flush=True)  # noqa: E731
+    records = {n: load_recording(DATA / f"{n}.csv", require=("base_acc", "seat_acc")) for n in HIGHWAY + GRAVEL}
+    times = {}
+    t = time.perf_counter()
+    ident, res_paper, res_time, paper_way, time_way = stage_identify(args, log)
+    times["1 identification"] = time.perf_counter() - t
+    params_eq5 = paper_way.as_dict(res_paper.x)
+    params_time = time_way.as_dict(res_time.x)
+    t = time.perf_counter()
+    validate = stage_validate(args, records, {"eq5": params_eq5, "time": params_time})
+    times["2 validation"] = time.perf_counter() - t
+    t = time.perf_counter()
+    recs = [records[n] if not args.quick else records[n].segment(0, args.quick_s) for n in GRAVEL + HIGHWAY]
+    sens = sensitivity(params_time, recs, weighting="paper")
+    fig = args.out / ("c1c2_sensitivity.png" if not args.quick else "sensitivity.png")
+    sens.plot(fig)
+    paper_rank = sorted(EQ6, key=lambda n: -PAPER_TABLE5[n]["average"])
+    times["3 sensitivity"] = time.perf_counter() - t
+    log(f"sensitivity: {times['3 sensitivity']:.1f} s")
+    t = time.perf_counter()
+    match, _ = stage_match(args, params_time, log, args.out)
+    times["4 damping match"] = time.perf_counter() - t
+    t = time.perf_counter()
+    best = match["solvers"][match["best"]]["x"]
+    verify = stage_verify(records, best, args)
+    times["5 verification"] = time.perf_counter() - t
+    times["total"] = time.perf_counter() - t0
+    doc = {"synthetic_data": True, "seed": args.seed, "jobs": args.jobs, "quick": args.quick,
+           "identify": ident, "validate": validate,
+           "sensitivity": {"result": sens.to_dict(), "markdown": sens.to_markdown(), "ranking": list(sens.ranking),
+                           "paper_ranking": paper_rank, "figure": fig.name},
+           "match": match, "verify": verify, "time_s": times}
+    stem = "c1c2" if not args.quick else "quick"
+    atomic_write_text(args.out / f"{stem}.md", markdown(doc, args))
+    atomic_write_text(args.out / f"{stem}.json", json.dumps(doc, indent=2, default=float))
+    log(f"wrote {args.out / (stem + '.md')} and .json; total {times['total']:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
