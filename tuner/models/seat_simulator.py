@@ -8,7 +8,7 @@ import numba
 import numpy as np
 
 from . import seat
-from .seat_kernel import integrate_batch
+from .seat_kernel import CHUNK, integrate_batch
 
 # Largest RK4 step [s]. 1.25 ms = 4 sub-steps per 200 Hz sample; keeps the seat acceleration
 # within 0.1 % relative RMS of a DOP853 rtol=1e-10 reference on the bundled records (measured in
@@ -68,8 +68,8 @@ def simulate_seat(params, base_acc, fs_hz: float, outputs=("seat_acc", "travel")
     n_sub = max(1, math.ceil(dt / max_step_s - 1e-9))
     h = dt / n_sub
     friction_scale = 1.0 / friction_width_m_s
-    coef = np.ascontiguousarray(seat.derived_coefficients(params))
     with np.errstate(invalid="ignore", divide="ignore"):
+        coef = np.ascontiguousarray(seat.derived_coefficients(params))
         ratio = h * fastest_rate(coef, friction_scale)
     bad = ~np.isfinite(ratio) | (ratio > STABILITY_LIMIT) | ~np.all(np.isfinite(coef), axis=1)
     order = list(seat.OUTPUTS)
@@ -79,6 +79,8 @@ def simulate_seat(params, base_acc, fs_hz: float, outputs=("seat_acc", "travel")
     safe = coef.copy()
     safe[bad] = seat.derived_coefficients(seat.parameter_matrix())[0]   # integrate a harmless set instead
     previous = numba.get_num_threads()
+    if params.shape[0] <= CHUNK:
+        threads = 1          # one chunk runs on one thread anyway; waking a second only costs time
     try:
         if threads:
             numba.set_num_threads(min(int(threads), numba.config.NUMBA_NUM_THREADS))

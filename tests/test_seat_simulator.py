@@ -1,0 +1,250 @@
+"""The batched numba simulator: accuracy of the default step, determinism, stability flags.
+
+Truth for accuracy is scipy's DOP853 at rtol 1e-10 (tuner.models.reference) on the same equations,
+the same friction smoothing and the same linear interpolation of the base acceleration, so the
+difference measured is the fixed-step RK4 error alone.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+from functools import lru_cache
+from pathlib import Path
+
+import numba
+import numpy as np
+import pytest
+
+from tuner.models import seat
+from tuner.models.reference import simulate_seat_reference
+from tuner.models.seat_kernel import integrate_batch
+from tuner.models.seat_simulator import MAX_STEP_S, simulate_seat
+
+FS_HZ = 200.0
+DATA = Path(__file__).resolve().parents[1] / "problems" / "data"
+ALL_OUTPUTS = tuple(seat.OUTPUTS)
+
+# Table 1 of 001 (lower, upper) in SI units; K_s3 is printed in kN/m^3 there. m fixed at 65 kg.
+TABLE1_BOUNDS = {
+    "K_s1": (8e3, 30e3), "K_s3": (1800e3, 9950e3), "K_b1": (80e3, 150e3), "K_b2": (80e3, 150e3),
+    "C_s": (100.0, 500.0), "C_1": (300.0, 1600.0), "C_2": (100.0, 1000.0), "F_0": (2.0, 30.0),
+}
+
+
+def col(name: str) -> int:
+    return seat.PARAMETER_NAMES.index(name)
+
+
+def table1_sets(n: int, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    p = np.repeat(seat.parameter_matrix(), n, axis=0)
+    for name, (lo, hi) in TABLE1_BOUNDS.items():
+        p[:, col(name)] = rng.uniform(lo, hi, n)
+    return p
+
+
+def table1_corners() -> np.ndarray:
+    p = np.repeat(seat.parameter_matrix(), 2 ** len(TABLE1_BOUNDS), axis=0)
+    for i, corner in enumerate(itertools.product(*TABLE1_BOUNDS.values())):
+        for name, value in zip(TABLE1_BOUNDS, corner):
+            p[i, col(name)] = value
+    return p
+
+
+def band_noise(duration_s: float, rms: float, seed: int, band=(0.5, 30.0)) -> np.ndarray:
+    """Band-limited Gaussian noise [m/s^2] (ideal FFT band-pass), scaled to ``rms``."""
+    rng = np.random.default_rng(seed)
+    n = int(round(duration_s * FS_HZ))
+    spec = np.fft.rfft(rng.standard_normal(n))
+    f = np.fft.rfftfreq(n, 1.0 / FS_HZ)
+    spec[(f < band[0]) | (f > band[1])] = 0.0
+    a = np.fft.irfft(spec, n)
+    return a * (rms / np.sqrt(np.mean(a ** 2)))
+
+
+def load_base_acc(name: str, duration_s: float):
+    """First ``duration_s`` of a bundled record's base_acc (time,base_acc,seat_acc,travel), or None."""
+    path = DATA / f"{name}.csv"
+    if not path.exists():
+        return None
+    with open(path) as fh:                     # '#' comment lines, then the header
+        lines = [line for _, line in zip(range(1000), fh)]
+        n_head = next(i for i, line in enumerate(lines) if not line.startswith("#"))
+        header = lines[n_head]
+    cols = [h.strip() for h in header.split(",")]
+    arr = np.loadtxt(path, delimiter=",", skiprows=n_head + 1)
+    t, a = arr[:, cols.index("time")], arr[:, cols.index("base_acc")]
+    fs = 1.0 / np.median(np.diff(t))
+    assert abs(fs - FS_HZ) < 1e-6 * FS_HZ, f"{path}: expected {FS_HZ} Hz, found {fs}"
+    return a[: int(round(duration_s * FS_HZ))]
+
+
+@lru_cache(maxsize=None)
+def accuracy_records() -> dict:
+    recs = {name: load_base_acc(name, 10.0) for name in ("highway_85kmh", "gravel_60kmh")}
+    recs = {k: v for k, v in recs.items() if v is not None}
+    return recs or {"noise_1ms2": band_noise(10.0, 1.0, seed=7)}
+
+
+def rel_rms(sim, ref) -> float:
+    return float(np.sqrt(np.mean((sim - ref) ** 2) / np.mean(ref ** 2)))
+
+
+# --- accuracy of the default step ----------------------------------------------------------------
+
+ACCURACY_SETS = {
+    "table3_defaults": {},
+    # the stiffest damper chain of Table 1: K_b/C_2 = 75e3/100 = 750 1/s, h*rate = 0.94
+    "table1_stiff_chain": dict(C_2=100.0, K_b1=150e3, K_b2=150e3),
+}
+
+
+def _accuracy_cases():
+    """Defaults on every record; the stiff-chain corner on the first (highway if bundled), to keep
+    the file well under a minute on a shared 2-core machine (each reference run takes 6-10 s)."""
+    recs = sorted(accuracy_records(), key=lambda n: (not n.startswith("highway"), n))
+    return [(r, "table3_defaults") for r in recs] + [(recs[0], "table1_stiff_chain")]
+
+
+@pytest.mark.parametrize("record,which", _accuracy_cases())
+def test_default_step_within_0p1_percent_of_dop853(record, which):
+    """Seat acceleration relative RMS error (RMS of difference / RMS of reference) < 0.1 %.
+    Measured (first 10 s): highway_85kmh 0.014 % (defaults) / 0.014 % (stiff chain), gravel_60kmh
+    0.012 % / 0.013 %; 1 m/s^2 noise 0.051 % / 0.057 %. The error comes from the friction kinks (about
+    0.0004 % with F_0 = 0) and roughly triples at F_0 = 30 N, Table 1's upper bound (highway 0.037 %,
+    1 m/s^2 noise 0.15 %: over 0.1 % on a broadband record)."""
+    base = accuracy_records()[record]
+    p = seat.parameter_matrix(**ACCURACY_SETS[which])
+    ref = simulate_seat_reference(p[0], base, FS_HZ, method="DOP853", rtol=1e-10, atol=1e-13)
+    sim = simulate_seat(p, base, FS_HZ, outputs=ALL_OUTPUTS)
+    assert sim.step_s == pytest.approx(MAX_STEP_S)
+    errors = {name: rel_rms(sim[name][0], ref[name]) for name in ("seat_acc", "travel", "damper_force")}
+    print(f"{record} {which}: " + ", ".join(f"{k} {v:.3e}" for k, v in errors.items()))
+    assert errors["seat_acc"] < 1e-3, errors
+    assert errors["travel"] < 1e-3, errors
+
+
+def test_accuracy_check_detects_a_coarse_step():
+    """Guard: the same comparison at a 4x coarser step (5 ms, one step per sample) exceeds 0.1 %
+    (measured on the first 2 s of highway_85kmh: 0.30 %; 0.019 % at the default step)."""
+    recs = accuracy_records()
+    base = recs.get("highway_85kmh", next(iter(recs.values())))[: int(2 * FS_HZ)]
+    p = seat.parameter_matrix()
+    ref = simulate_seat_reference(p[0], base, FS_HZ)
+    coarse = simulate_seat(p, base, FS_HZ, max_step_s=5e-3)
+    assert rel_rms(coarse["seat_acc"][0], ref["seat_acc"]) > 1e-3
+
+
+# --- determinism ---------------------------------------------------------------------------------
+
+def test_batch_split_and_thread_count_are_bit_identical():
+    """100 random Table 1 sets at once == sub-batches split at 37 and 63 == single sets alone,
+    with threads=1 and threads=2 (no reductions across sets, no fast-math)."""
+    base = band_noise(10.0, 1.0, seed=21)
+    params = table1_sets(100, seed=22)
+    full = simulate_seat(params, base, FS_HZ, outputs=ALL_OUTPUTS)
+    assert not full.unstable.any()
+    for name in ALL_OUTPUTS:
+        assert np.all(np.isfinite(full[name]))
+
+    pieces = [simulate_seat(params[a:b], base, FS_HZ, outputs=ALL_OUTPUTS) for a, b in ((0, 37), (37, 63), (63, 100))]
+    singles = {i: simulate_seat(params[i:i + 1], base, FS_HZ, outputs=ALL_OUTPUTS) for i in (0, 36, 37, 63, 99)}
+    one = simulate_seat(params, base, FS_HZ, outputs=ALL_OUTPUTS, threads=1)
+    two = simulate_seat(params, base, FS_HZ, outputs=ALL_OUTPUTS, threads=2)
+    for name in ALL_OUTPUTS:
+        np.testing.assert_array_equal(np.vstack([pc[name] for pc in pieces]), full[name], err_msg=name)
+        for i, s in singles.items():
+            np.testing.assert_array_equal(s[name][0], full[name][i], err_msg=f"{name} set {i}")
+        np.testing.assert_array_equal(one[name], full[name], err_msg=f"{name} threads=1")
+        np.testing.assert_array_equal(two[name], full[name], err_msg=f"{name} threads=2")
+    assert numba.get_num_threads() == numba.config.NUMBA_NUM_THREADS     # restored after threads=1
+
+
+def test_output_selection_does_not_change_values():
+    base = band_noise(5.0, 1.0, seed=23)
+    params = table1_sets(40, seed=24)
+    everything = simulate_seat(params, base, FS_HZ, outputs=ALL_OUTPUTS)
+    for name in ALL_OUTPUTS:
+        alone = simulate_seat(params, base, FS_HZ, outputs=(name,))
+        assert set(alone.outputs) == {name}
+        np.testing.assert_array_equal(alone[name], everything[name])
+
+
+# --- stability flags -----------------------------------------------------------------------------
+
+def test_unstable_sets_are_flagged_nan_and_do_not_disturb_the_batch():
+    """C_2 = 1 N s/m gives K_b/C_2 = 59 500 1/s, h*rate = 74 >> 2.785 (RK4's limit)."""
+    base = band_noise(10.0, 1.0, seed=31)
+    good = table1_sets(70, seed=32)
+    bad_rows = [5, 37, 64]
+    params = good.copy()
+    params[bad_rows, col("C_2")] = 1.0
+    r = simulate_seat(params, base, FS_HZ, outputs=ALL_OUTPUTS)
+    expected = np.zeros(len(params), bool)
+    expected[bad_rows] = True
+    np.testing.assert_array_equal(r.unstable, expected)
+    assert np.all(r.step_ratio[bad_rows] > 2.785)
+    keep = ~expected
+    reference = simulate_seat(good[keep], base, FS_HZ, outputs=ALL_OUTPUTS)
+    for name in ALL_OUTPUTS:
+        assert np.all(np.isnan(r[name][bad_rows])), name
+        assert np.all(np.isfinite(r[name][keep])), name
+        np.testing.assert_array_equal(r[name][keep], reference[name], err_msg=name)
+
+
+def _raw_kernel(params, base):
+    """The kernel without the simulator's stability guard, at the default step."""
+    coef = np.ascontiguousarray(seat.derived_coefficients(params))
+    dt = 1.0 / FS_HZ
+    n_sub = max(1, math.ceil(dt / MAX_STEP_S - 1e-9))
+    out = np.empty((2, base.size, len(coef)))
+    want = np.array([True, False, False, True, False])          # seat_acc, damper_force
+    with np.errstate(all="ignore"):
+        integrate_batch(base, dt, n_sub, coef, 1.0 / seat.FRICTION_WIDTH_M_S, want, out)
+    return out[0, :, 0], out[1, :, 0]
+
+
+def test_the_flag_is_needed():
+    """Without the guard: C_1 = C_2 = 1 diverges; C_2 = 1 alone stays bounded (in rebound the chain
+    is slow again, so the overshoot is caught) but is wrong: seat acceleration 76 % RMS off the
+    reference, damper force 270 % (measured), so flagging it is right even though nothing blows up."""
+    base = band_noise(2.0, 1.0, seed=33)
+    acc, _ = _raw_kernel(seat.parameter_matrix(C_1=1.0, C_2=1.0), base)
+    assert not np.all(np.isfinite(acc)) or np.max(np.abs(acc)) > 1e6
+
+    p = seat.parameter_matrix(C_2=1.0)
+    acc, force = _raw_kernel(p, base)
+    ref = simulate_seat_reference(p[0], base, FS_HZ, rtol=1e-8, atol=1e-12)
+    assert rel_rms(acc, ref["seat_acc"]) > 0.1
+    assert rel_rms(force, ref["damper_force"]) > 0.5
+
+
+def test_non_finite_or_nonphysical_coefficients_are_flagged():
+    params = np.repeat(seat.parameter_matrix(), 4, axis=0)
+    params[1, col("m")] = 0.0                 # inv_m = inf
+    params[2, col("C_1")] = 0.0               # K_b / C_1 = inf
+    params[3, col("K_s1")] = np.nan
+    with np.errstate(divide="ignore", invalid="ignore"):     # seat.derived_coefficients divides by 0
+        r = simulate_seat(params, band_noise(2.0, 1.0, seed=34), FS_HZ)
+    np.testing.assert_array_equal(r.unstable, [False, True, True, True])
+    assert np.all(np.isfinite(r["seat_acc"][0]))
+    assert np.all(np.isnan(r["seat_acc"][1:]))
+
+
+def test_every_table1_set_integrates_at_the_default_step():
+    """All 256 corners of Table 1 plus 200 random interior sets: none flagged, all outputs finite,
+    h * fastest rate <= 1 (the stiffest is the bushing chain, 750 1/s * 1.25 ms = 0.94)."""
+    params = np.vstack([table1_corners(), table1_sets(200, seed=41)])
+    r = simulate_seat(params, band_noise(10.0, 2.0, seed=42), FS_HZ, outputs=ALL_OUTPUTS)
+    assert not r.unstable.any()
+    assert r.step_ratio.max() <= 1.0
+    for name in ALL_OUTPUTS:
+        assert np.all(np.isfinite(r[name])), name
+
+
+def test_bad_inputs_are_rejected_with_a_message():
+    base = band_noise(1.0, 1.0, seed=51)
+    with pytest.raises(ValueError, match="9 columns"):
+        simulate_seat(np.ones((2, 8)), base, FS_HZ)
+    with pytest.raises(ValueError, match="unknown output"):
+        simulate_seat(seat.parameter_matrix(), base, FS_HZ, outputs=("seat_acceleration",))
