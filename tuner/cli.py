@@ -29,6 +29,9 @@ def bundled_problems_dir() -> Path:
 def _shared(p: argparse.ArgumentParser, solver=True):
     p.add_argument("--seed", type=int, default=DEFAULT_SEED, help=f"random seed (default {DEFAULT_SEED})")
     p.add_argument("--jobs", type=int, default=2, help="parallel workers (default 2; results do not depend on it)")
+    p.add_argument("--backend", choices=("auto", "serial", "joblib", "dask"), default="auto",
+                   help="where evaluations run (default: joblib threads for --jobs > 1)")
+    p.add_argument("--scheduler", default=None, help="dask.distributed scheduler address for --backend dask")
     p.add_argument("--out", type=Path, default=None, help="folder for result.json, summary.md and plots")
     if solver:
         p.add_argument("--solver", choices=("ga", "collocation", "local"), default=None,
@@ -86,7 +89,9 @@ def _run_problem(args, kind):
     sys.stderr.write(f"tuner {kind} {problem.name}: {len(problem.free)} free parameters, "
                      f"{len(problem.records)} record(s) (bundled data are synthetic), solver {solver}, "
                      f"seed {args.seed}, {args.jobs} worker(s)\n")
-    result = solve(problem, solver, seed=args.seed, jobs=args.jobs, progress=progress, polish=args.polish,
+    from .parallel import make_backend
+    backend = make_backend(args.jobs, args.backend, args.scheduler)
+    result = solve(problem, solver, seed=args.seed, backend=backend, progress=progress, polish=args.polish,
                    checkpoint=out / "checkpoint.pkl" if solver == "ga" else None, resume=args.resume)
     ident = None
     if kind == "identify":
@@ -95,7 +100,7 @@ def _run_problem(args, kind):
             ident = identifiability_report(problem, result.x)
         except ImportError:
             ident = None
-    files = write_outputs(problem, result, out, jobs=args.jobs, identifiability=ident)
+    files = write_outputs(problem, result, out, backend=backend, identifiability=ident)
     print(f"\n{problem.name}: {result.objective} = {result.f:.6g} {result.objective_unit}  "
           f"({result.solver}, {result.n_evaluations} evaluations, {result.n_failed} failed, {result.time_s:.2f} s)")
     print(report.text_table(problem, result.x))

@@ -6,6 +6,10 @@ chunking (see models/seat_kernel.py), so the number of workers never changes an 
 - ``serial``: one core.
 - ``joblib``: ``jobs`` threads via joblib; the numba kernel releases the GIL, so threads run
   on separate cores without the start-up and pickling cost of processes.
+- ``dask``: a dask.distributed cluster (``scheduler`` = its address, e.g. ``tcp://10.0.0.5:8786``,
+  or a ``Client``); each chunk of a population (for the GA: one chunk per worker of the whole
+  generation of all islands) is one task. Same seed, same result as on one machine, because each
+  parameter set's arithmetic does not depend on where it runs.
 """
 from __future__ import annotations
 
@@ -36,9 +40,42 @@ class JoblibBackend:
         return Parallel(n_jobs=self.jobs, backend="threading")(delayed(fn)(item) for item in items)
 
 
-def make_backend(jobs: int | None = 1, backend: str | None = None):
-    """``jobs`` workers (-1 or None: all cores)."""
+class DaskBackend:
+    """Chunks of work as tasks on a dask.distributed cluster. ``jobs`` = number of chunks
+    (default: the cluster's worker threads)."""
+
+    name = "dask"
+
+    def __init__(self, scheduler, jobs: int | None = None):
+        try:
+            from distributed import Client
+        except ImportError:
+            from .errors import TunerInputError
+            raise TunerInputError("the dask backend needs dask.distributed",
+                                  fix="pip install 'tuner[dask]' (or pip install 'dask[distributed]')") from None
+        self.client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
+        n = sum(self.client.nthreads().values()) or 1
+        self.jobs = int(jobs) if jobs and jobs > 0 else n
+
+    def map(self, fn, items):
+        items = list(items)
+        futures = self.client.map(fn, items, pure=False)
+        return self.client.gather(futures)
+
+    def close(self):
+        self.client.close()
+
+
+def make_backend(jobs: int | None = 1, backend: str | None = None, scheduler=None):
+    """``jobs`` workers (-1 or None: all cores); ``backend`` 'serial' | 'joblib' | 'dask' (needs
+    ``scheduler``: an address or a distributed.Client)."""
     import os
+    if backend == "dask" or scheduler is not None:
+        if scheduler is None:
+            from .errors import TunerInputError
+            raise TunerInputError("--backend dask needs the scheduler's address",
+                                  fix="add --scheduler tcp://HOST:8786 (the address `dask scheduler` prints)")
+        return DaskBackend(scheduler, jobs if jobs and jobs > 1 else None)   # default: one chunk per worker thread
     if jobs is None or jobs < 0:
         jobs = os.cpu_count() or 1
     if backend in (None, "auto"):
@@ -47,7 +84,7 @@ def make_backend(jobs: int | None = 1, backend: str | None = None):
         return SerialBackend(1)
     if backend == "joblib":
         return JoblibBackend(int(jobs))
-    raise ValueError(f"unknown backend {backend!r}; use 'serial' or 'joblib'")
+    raise ValueError(f"unknown backend {backend!r}; use 'serial', 'joblib' or 'dask'")
 
 
 def split_rows(n: int, parts: int) -> list[slice]:

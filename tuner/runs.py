@@ -28,10 +28,11 @@ def _average_results(problem, results, backend) -> OptimizationResult:
                                                           for rec, r in zip(problem.records, results)]})
 
 
-def solve(problem, solver: str = "ga", *, seed: int = 0, jobs: int = 1, progress=None, polish: bool = False,
-          solver_options: dict | None = None, checkpoint=None, resume: bool = False, x0=None):
-    """Run a solver (optionally per record and averaged, optionally polished by local search)."""
-    backend = make_backend(jobs)
+def solve(problem, solver: str = "ga", *, seed: int = 0, jobs: int = 1, backend=None, progress=None,
+          polish: bool = False, solver_options: dict | None = None, checkpoint=None, resume: bool = False, x0=None):
+    """Run a solver (optionally per record and averaged, optionally polished by local search).
+    ``backend`` (from ``parallel.make_backend``) overrides ``jobs``."""
+    backend = backend or make_backend(jobs)
     opts = dict(problem.options.get("solver", {}).get(solver, {}))
     opts.update(solver_options or {})
     engine = get_solver(solver, **opts)
@@ -73,7 +74,8 @@ def _polish(problem, result, seed, backend):
                    message=f"{result.message}; polished by local search, {method} ({local.message})")
 
 
-def write_outputs(problem, result, out_dir, *, jobs: int = 1, identifiability=None, landscape_n: int = 31):
+def write_outputs(problem, result, out_dir, *, jobs: int = 1, backend=None, identifiability=None,
+                  landscape_n: int = 31):
     """result.json, summary.md and figures in out_dir (each written atomically)."""
     from .io.atomic import atomic_write_text
     from . import report
@@ -87,7 +89,7 @@ def write_outputs(problem, result, out_dir, *, jobs: int = 1, identifiability=No
         payload["identifiability"] = identifiability.to_dict()
     files = {"json": out / "result.json", "summary": out / "summary.md", "convergence": out / "convergence.png"}
     if problem.kind == "optimize" and len(problem.free) == 2:
-        backend = make_backend(jobs)
+        backend = backend or make_backend(jobs)
         grid = report.landscape(problem, n=landscape_n, backend=backend)
         x_grid, f_grid = report.grid_optimum(*grid)
         payload["grid"] = {"n": landscape_n, "best_x": x_grid.tolist(), "best_f": f_grid,
