@@ -76,6 +76,11 @@ class Problem:
         return np.array([p.initial for p in self.free])
 
     @property
+    def objective_unit(self) -> str:
+        from .objectives import UNITS
+        return UNITS.get(self.objective_name, "-")
+
+    @property
     def n_constraints(self) -> int:
         return len(self.constraints)
 

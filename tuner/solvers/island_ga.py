@@ -223,11 +223,10 @@ class IslandGA:
                 status, message = "stopped", f"stopped after generation {state['generation']} (resume to continue)"
                 break
         viol, _, x, f, g, extras = state["best"]
-        from ..problems.objectives import UNITS
         return OptimizationResult(
             problem=problem.name, solver=self.name, names=problem.names, units=tuple(p.unit for p in problem.free),
             x=tuple(map(float, x)), f=f, objective=problem.objective_name,
-            objective_unit=UNITS.get(problem.objective_name, "-"),
+            objective_unit=problem.objective_unit,
             constraints={name: float(g[j]) for j, (name, _) in enumerate(problem.constraints)},
             feasible=bool(viol <= 0), n_evaluations=state["n_eval"], n_failed=state["n_failed"],
             time_s=time.perf_counter() - start, seed=seed, status=status, message=message,

@@ -178,11 +178,10 @@ class LocalSearch:
             message = str(res.message)
         x = lo + u * span
         final = problem.evaluate(x[None], backend=backend)
-        from ..problems.objectives import UNITS
         return OptimizationResult(
             problem=problem.name, solver=self.name, names=problem.names, units=tuple(p.unit for p in problem.free),
             x=tuple(map(float, x)), f=float(final.F[0]), objective=problem.objective_name,
-            objective_unit=UNITS.get(problem.objective_name, "-"),
+            objective_unit=problem.objective_unit,
             constraints={name: float(final.G[0, j]) for j, (name, _) in enumerate(problem.constraints)},
             feasible=bool(final.feasible[0]), n_evaluations=counters["n_eval"] + 1, n_failed=counters["n_failed"],
             time_s=time.perf_counter() - start, seed=seed, status=status, message=message,
