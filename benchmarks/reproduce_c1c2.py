@@ -230,7 +230,7 @@ def markdown(doc, args) -> str:
           "- The time-domain fit recovers the generator's parameters (within the noise) except K_b1 and K_b2 "
           "separately; their series stiffness K_b is recovered, and it is all the data can show.",
           "- Our truth *is* Table 3 (the generator), so 'tuner vs paper' here measures recovery, not agreement with "
-          "a real seat.", "", "### Identifiability", "", ident["identifiability_markdown"], ""]
+          "a real seat.", "", "### Identifiability", "", _demote(ident["identifiability_markdown"]), ""]
     L += ["## 2. Validation (Table 4)", "",
           "Gravel records simulated with the identified parameters (first 15 s, as the paper), unweighted RMS "
           "seat acceleration [m/s²].", "",
@@ -243,13 +243,13 @@ def markdown(doc, args) -> str:
                  f"{row['time']['deviation_pct']:+.2f} % | {p[0]:.2f} | {p[1]:.2f} | {p[2]:+.2f} % |")
     L += ["", "Our 'measured' gravel RMS differs from the paper's (1.87-2.75 m/s²) because our records are calibrated "
           "to Table 6's *weighted* RMS, not to Table 4's unweighted values. The time-domain parameters validate "
-          "within the sensor noise because the generator has no effect the model lacks; the paper's ±5-8 % is what "
-          "a real seat adds (see the sim-to-real diagnosis, `tuner diagnose`).", ""]
+          "within the sensor noise because our generator has no effect the model lacks; the paper's −5.9 to +7.6 % is "
+          "the size of gap a real seat shows, and `tuner diagnose` is how tuner would locate its cause.", ""]
     sens = doc["sensitivity"]
     L += ["## 3. Sensitivity (Table 5, Fig. 7)", "",
           "S of Eq. 10 as printed (square root of the mean of |S+| and |S−|) at the time-domain identified "
           "parameters, paper weighting, all six conditions; the paper's average beside. Figure: `c1c2_sensitivity.png`.", "",
-          sens["markdown"], "",
+          _demote(sens["markdown"]), "",
           f"Ranking, tuner: {' > '.join(sens['ranking'])}; paper: {' > '.join(sens['paper_ranking'])}.", "",
           "Differences: our conditions are synthetic and the cubic term's and friction's sensitivities depend on "
           "the excitation amplitude; the paper's table is nearly identical across conditions (to ±0.005), which "
@@ -288,7 +288,7 @@ def markdown(doc, args) -> str:
                  f"{row['reduction_tuner_pct']:.1f} % | {row['after_paper_c1c2']:.3f} | "
                  f"{row['reduction_paper_c1c2_pct']:.1f} % | {p[0]:.2f} | {p[1]:.2f} | {p[2]:.1f} % |")
     red = [r["reduction_tuner_pct"] for r in doc["verify"]]
-    L += ["", f"tuner's damper lowers the weighted RMS by {min(red):.1f}-{max(red):.1f} % (paper: 8.4-12.0 %). "
+    L += ["", f"tuner's damper changes the weighted RMS by {-max(red):+.1f} to {-min(red):+.1f} % (paper: −8.4 to −12.0 %). "
           "The size of the gain is set by how much of the cab-floor energy sits near the seat's 2.6 Hz resonance "
           "versus above it, i.e. by our synthetic truck and road, which are documented estimates, not the paper's "
           "truck: a real 10 % gain needs a real excitation spectrum to confirm.", ""]
@@ -298,17 +298,32 @@ def markdown(doc, args) -> str:
     return "\n".join(L)
 
 
+def _demote(md: str) -> str:
+    """Headings of an embedded report become level-4 so they sit under this report's sections."""
+    return "\n".join("#### " + line.lstrip("#").lstrip() if line.startswith("#") else line for line in md.splitlines())
+
+
+def _direction(new, old):
+    return "more" if new > old * 1.01 else "less" if new < old * 0.99 else "the same"
+
+
 def _match_sentence(best, m):
     c1, c2 = best["x"]
     d1, d2 = c1 - PAPER_MATCH["C_1"], c2 - PAPER_MATCH["C_2"]
     gain = 100 * (m["original"]["f"] - best["f"]) / m["original"]["f"]
+    ours = (_direction(c1, ORIGINAL["C_1"]), _direction(c2, ORIGINAL["C_2"]))
+    paper = (_direction(PAPER_MATCH["C_1"], ORIGINAL["C_1"]), _direction(PAPER_MATCH["C_2"], ORIGINAL["C_2"]))
+    agree = [k for k, a, b in zip(("rebound", "compression"), ours, paper) if a == b]
+    differ = [k for k, a, b in zip(("rebound", "compression"), ours, paper) if a != b]
+    ratio = max(row["constraints"].get("travel_ratio", -1) for row in m["solvers"].values() if "error" not in row) + 1 / 3
     return (f"tuner's optimum ({c1:.1f}, {c2:.1f}) N s/m lies {d1:+.1f} / {d2:+.1f} N s/m from the paper's "
-            f"(891.8, 329.5), ratio {c1 / c2:.2f} vs 2.71; on our data it lowers wRMS by {gain:.1f} % from the "
-            f"original damper, and the paper's point is {100 * (m['paper_point']['f'] - best['f']) / best['f']:+.2f} % "
-            "worse than ours. The optimum moves with the excitation spectrum (our synthetic truck and road), "
-            "so agreement in direction (more rebound damping) matters more than in the digits; the travel "
-            "constraint is far from active on the highway (σ(f_d) about 2-3 mm of the 11.7 mm allowed), as it "
-            "must have been in the paper too unless its seat moved much more than ours.")
+            f"(891.8, 329.5), ratio {c1 / c2:.2f} vs 2.71. Against the original damper ours asks for {ours[0]} rebound "
+            f"and {ours[1]} compression damping, the paper's for {paper[0]} and {paper[1]}"
+            + (f": we agree on {' and '.join(agree)}" if agree else "") + (f", not on {' and '.join(differ)}" if differ else "")
+            + f". On our data tuner's damper lowers wRMS by {gain:.1f} % from the original, and the paper's point is "
+            f"{100 * (m['paper_point']['f'] - best['f']) / best['f']:+.2f} % worse than ours. The optimum is set by the "
+            "excitation spectrum, which here comes from our synthetic truck and road, not the paper's truck: that is "
+            f"the difference. The travel constraint is not active on our data (σ(f_d)/[f_d] ≤ {ratio:.3f} against 1/3).")
 
 
 def main(argv=None):
