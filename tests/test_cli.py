@@ -82,3 +82,25 @@ def test_simulate_writes_a_recording(tmp_path):
     assert out.read_text().count("\n") > 8000
     r = tuner("simulate", DATA / "highway_85kmh.csv", "--set", "C_9=1", "--out", tmp_path / "x.csv")
     assert r.returncode == 2 and "unknown seat parameter" in r.stderr
+
+
+def test_diagnose_on_bundled_story_writes_the_report(tmp_path):
+    """001's story on short segments: identify on highway, hold out gravel (bundled data have no effect)."""
+    from tuner.io.load import load_recording
+    from tuner.io.save import save_recording_csv
+    paths = {}
+    for name in ("highway_85kmh", "gravel_60kmh"):
+        rec = load_recording(DATA / f"{name}.csv").segment(0, 10)
+        paths[name] = tmp_path / f"{name}.csv"
+        save_recording_csv(rec, paths[name])
+    out = tmp_path / "report.json"
+    r = tuner("diagnose", "--train", paths["highway_85kmh"], "--holdout", paths["gravel_60kmh"],
+              "--effects", "end_stop", "payload_compliance", "--json", out, "--out", tmp_path / "plots")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(out.read_text())
+    assert {"baseline", "where", "candidates", "verdict"} <= set(doc)
+    assert doc["verdict"]["effect"] == "none"          # the bundled data are made by the 001 model itself
+    assert (tmp_path / "plots" / "diagnosis_psd.png").exists()
+    r = tuner("diagnose", "--train", paths["highway_85kmh"], "--holdout", paths["gravel_60kmh"],
+              "--effects", "end_stops", "--json", tmp_path / "x.json")
+    assert r.returncode == 2 and "did you mean" not in r.stderr and "end_stop" in r.stderr

@@ -56,6 +56,15 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--records", type=Path, nargs="+", default=None, help="recordings to use instead of the problem's")
     p.add_argument("--weighting", choices=("paper", "wk", "wd"), default="paper")
     p.add_argument("--out", type=Path, default=Path("sensitivity"))
+    p = sub.add_parser("diagnose", help="diagnose the sim-to-real gap: where, which unmodelled effect, how far it shrinks")
+    p.add_argument("--model", choices=("seat", "seat_linear"), default="seat", help="baseline model (default seat, 001)")
+    p.add_argument("--train", type=Path, nargs="+", required=True, help="recordings to identify on")
+    p.add_argument("--holdout", type=Path, nargs="+", required=True, help="recordings to judge the gap on")
+    p.add_argument("--effects", nargs="+", default=None, help="candidate effects (default: the whole library)")
+    p.add_argument("--json", type=Path, required=True, help="report to write")
+    p.add_argument("--out", type=Path, default=None, help="folder for the plots")
+    p.add_argument("--seed", type=int, default=DEFAULT_SEED)
+    p.add_argument("--jobs", type=int, default=2)
     p = sub.add_parser("simulate", help="simulate the seat on a recording's base acceleration")
     p.add_argument("recording", type=Path)
     p.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE", help="seat parameters in SI, e.g. C_1=891.8")
@@ -199,12 +208,37 @@ def _sensitivity(args):
     return 0
 
 
+def _diagnose(args):
+    from .analysis.diagnosis import run_diagnosis
+    from .effects import EFFECT_NAMES
+    from .io.atomic import atomic_write_text
+    from .io.load import load_recordings
+
+    if args.effects:
+        unknown = [e for e in args.effects if e not in EFFECT_NAMES]
+        if unknown:
+            raise TunerInputError(f"unknown effect {unknown[0]!r}", where="--effects",
+                                  fix=f"choose from {', '.join(EFFECT_NAMES)}")
+    need = ("base_acc", "seat_acc")
+    train, holdout = load_recordings(args.train, require=need), load_recordings(args.holdout, require=need)
+    sys.stderr.write(f"tuner diagnose: baseline {args.model}, {len(train)} train and {len(holdout)} holdout record(s)\n")
+    rep = run_diagnosis(train, holdout, model=args.model, seed=args.seed, jobs=args.jobs, effects=args.effects,
+                        progress=lambda msg: sys.stderr.write(f"  {msg}\n"))
+    atomic_write_text(args.json, rep.to_json())
+    if args.out:
+        args.out.mkdir(parents=True, exist_ok=True)
+        rep.plot(args.out)
+    print(rep.summary)
+    print(f"wrote {args.json}" + (f" and plots in {args.out}" if args.out else ""))
+    return 0
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
         if args.command in ("identify", "optimize"):
             return _run_problem(args, args.command)
-        return {"simulate": _simulate, "generate": _generate, "metrics": _metrics,
+        return {"simulate": _simulate, "generate": _generate, "metrics": _metrics, "diagnose": _diagnose,
                 "sensitivity": _sensitivity}[args.command](args)
     except TunerInputError as exc:
         sys.stderr.write(f"tuner: error: {exc}\n")

@@ -1,0 +1,128 @@
+"""The sim-to-real diagnosis on small blind cases (short records, a few candidates, so CI stays quick).
+
+Seeds 41-49 are used here only; development used 101-102; the benchmark (benchmarks/diagnose_blind.py)
+uses seeds from 9001 and strengths drawn from its own seed, none of which appear here.
+"""
+import json
+
+import numpy as np
+import pytest
+
+from tuner.analysis.diagnosis import run_diagnosis
+from tuner.blind import make_case
+from tuner.errors import TunerInputError
+from tuner.io.recording import Recording
+
+SHORT = dict(duration_s=10.0)
+
+
+def _strip_times(d):
+    if isinstance(d, dict):
+        return {k: _strip_times(v) for k, v in d.items() if k not in ("time_s", "jobs")}
+    if isinstance(d, list):
+        return [_strip_times(v) for v in d]
+    return d
+
+
+@pytest.fixture(scope="module")
+def end_stop_report():
+    case = make_case("end_stop", 0.6, seed=42, **SHORT)
+    return case, run_diagnosis(case.train, case.holdout, seed=7, effects=("end_stop", "stiction", "free_play"))
+
+
+def test_blind_cases_are_reproducible_and_carry_no_truth():
+    a = make_case("hysteresis", 0.3, seed=43, duration_s=6.0)
+    b = make_case("hysteresis", 0.3, seed=43, duration_s=6.0)
+    c = make_case("hysteresis", 0.3, seed=44, duration_s=6.0)
+    for ra, rb in zip(a.train + a.holdout, b.train + b.holdout):
+        assert np.array_equal(ra.seat_acc, rb.seat_acc) and np.array_equal(ra.travel, rb.travel)
+    assert not np.array_equal(a.train[0].seat_acc, c.train[0].seat_acc)
+    for rec in a.train + a.holdout:
+        assert set(rec.meta) == {"synthetic"}                 # no clean signals, no truth
+    d = a.to_dict()
+    assert d["effect"] == "hysteresis" and set(d["truth_effect"]) == {"F_hyst_N", "delta_hyst_m"}
+    assert d["train"] == ["highway_65kmh", "gravel_50kmh"] and d["holdout"] == ["highway_85kmh", "gravel_60kmh"]
+    json.dumps(d)
+
+
+def test_end_stop_is_named_and_the_gap_shrinks(end_stop_report):
+    case, rep = end_stop_report
+    assert rep.verdict["effect"] == "end_stop"
+    assert rep.verdict["shrink_pct"] > 60.0
+    best = rep.candidates[0]
+    assert best.effect == "end_stop" and best.qualifies
+    assert abs(best.params["gap_m"]["value"] / case.truth_effect["gap_m"] - 1) < 0.1
+    assert "grows with travel beyond" in rep.where["summary"]
+    # the force residual (equation error) puts the stop beyond its clearance
+    trav = [r for r in rep.where["regimes"] if r["kind"] == "travel_amplitude" and "force_ratio" in r]
+    inside = [r["force_ratio"] for r in trav if r["hi"] <= 1e3 * case.truth_effect["gap_m"] - 5]
+    beyond = [r["force_ratio"] for r in trav if r["lo"] >= 1e3 * case.truth_effect["gap_m"]]
+    assert inside and beyond and min(beyond) > 5 * max(inside)
+    for row in rep.per_record:                                   # per record, before and after
+        assert row["candidate_gap"] < row["baseline_gap"]
+        assert abs(row["candidate_wrms_error_pct"]) <= abs(row["baseline_wrms_error_pct"]) + 0.5
+
+
+def test_report_json_has_the_issue_fields_and_plots(end_stop_report, tmp_path):
+    _, rep = end_stop_report
+    d = json.loads(rep.to_json())
+    assert set(d["baseline"]) >= {"params", "holdout_gap", "gap_metric"}
+    assert d["baseline"]["gap_metric"] == "time_residual"
+    assert {"K_s1", "C_1", "F_0"} <= set(d["baseline"]["params"])
+    assert set(d["where"]) >= {"bands", "regimes", "summary"}
+    assert all({"f_lo_hz", "f_hi_hz", "gap_db"} <= set(b) for b in d["where"]["bands"])
+    kinds = {r["kind"] for r in d["where"]["regimes"]}
+    assert kinds == {"travel_amplitude", "relative_velocity", "damper_direction"}
+    assert [c["effect"] for c in d["candidates"]][0] == "end_stop"
+    assert all({"effect", "params", "holdout_gap", "shrink_pct"} <= set(c) for c in d["candidates"])
+    gaps = [c["holdout_gap"] for c in d["candidates"][1:]]
+    assert gaps == sorted(gaps)                                   # best first
+    assert set(d["verdict"]) >= {"effect", "shrink_pct", "summary"}
+    assert set(d["skipped"]) >= {"coulomb_friction"}
+    paths = rep.plot(tmp_path)
+    assert {p.name for p in paths} == {"diagnosis_psd.png", "diagnosis_regimes.png", "diagnosis_candidates.png"}
+    assert all(p.stat().st_size > 5000 for p in paths)
+    assert "end_stop" in rep.summary
+
+
+def test_null_case_is_none_and_jobs_do_not_change_it():
+    case = make_case("none", 0.0, seed=41, **SHORT)
+    one = run_diagnosis(case.train, case.holdout, seed=7, jobs=1, effects=("stiction", "hysteresis"))
+    assert one.verdict["effect"] == "none"
+    assert one.baseline["gap_over_noise"] < 2.0
+    assert "no one-third-octave band" in one.where["summary"].lower()
+    ratios = [r["force_ratio"] for r in one.where["regimes"] if "force_ratio" in r]
+    assert ratios and 0.6 < min(ratios) and max(ratios) < 1.6       # a correct model's force residual level
+    two = run_diagnosis(case.train, case.holdout, seed=7, jobs=2, effects=("stiction", "hysteresis"))
+    assert _strip_times(one.to_dict()) == _strip_times(two.to_dict())
+
+
+def test_payload_compliance_is_named_among_its_look_alikes():
+    case = make_case("payload_compliance", 0.4, seed=45, **SHORT)
+    rep = run_diagnosis(case.train, case.holdout, seed=7, effects=("payload_compliance", "frame_mode", "hysteresis"))
+    assert rep.verdict["effect"] == "payload_compliance"
+
+
+def test_an_effect_missing_from_the_candidates_is_unexplained():
+    case = make_case("end_stop", 0.6, seed=42, **SHORT)
+    rep = run_diagnosis(case.train, case.holdout, seed=7, effects=("stiction",))
+    assert rep.verdict["effect"] == "unexplained"
+    assert "No candidate" in rep.verdict["summary"]
+
+
+def test_inputs_are_checked_at_the_door():
+    case = make_case("none", 0.0, seed=46, duration_s=6.0)
+    bare = Recording(case.train[0].time, case.train[0].base_acc, None, None, "bare.csv")
+    with pytest.raises(TunerInputError, match="bare.csv.*seat_acc"):
+        run_diagnosis([bare], case.holdout)
+    with pytest.raises(TunerInputError, match="no holdout"):
+        run_diagnosis(case.train, [])
+    with pytest.raises(TunerInputError, match="unknown baseline"):
+        run_diagnosis(case.train, case.holdout, model="quarter_car")
+    with pytest.raises(TunerInputError, match="unknown effect"):
+        run_diagnosis(case.train, case.holdout, effects=("bump_stop",))
+    with pytest.raises(TunerInputError, match="seed"):
+        run_diagnosis(case.train, case.holdout, seed=None)
+    short = case.train[0].segment(0.0, 3.0)
+    with pytest.raises(TunerInputError, match="lasts"):
+        run_diagnosis([short], case.holdout)

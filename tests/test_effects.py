@@ -1,0 +1,197 @@
+"""The effects library: declarations, the composed kernel, and each effect's zero-strength identity."""
+import math
+
+import numpy as np
+import pytest
+
+from tuner import synthetic
+from tuner.effects import (BASELINES, EFFECT_NAMES, EFFECTS, NONE, candidates_for, get_baseline, get_effect)
+from tuner.effects.baselines import NAMES, coefficients, from_seat_parameters, seat_defaults
+from tuner.effects.kernel import simulate_effect
+from tuner.effects.problem import EffectProblem
+from tuner.models import seat
+from tuner.models.seat_simulator import simulate_seat
+
+ISSUE_VOCABULARY = ("end_stop", "free_play", "payload_compliance", "digressive_damping", "stiction", "hysteresis",
+                    "frame_mode", "coulomb_friction", "cubic_stiffness", "asymmetric_damping", "bushing_compliance")
+OUTPUTS = ("seat_acc", "travel", "rel_vel")
+
+
+@pytest.fixture(scope="module")
+def base_acc():
+    """6 s of gravel-road cab-floor acceleration (large enough to reach stops, friction, blow-off)."""
+    rng = np.random.default_rng(11)
+    return synthetic.make_base_acc("gravel", 60.0, 6.0, 200.0, 3e-4, rng)
+
+
+def test_library_has_the_issue_vocabulary():
+    assert set(EFFECT_NAMES) == set(ISSUE_VOCABULARY)
+    for name in EFFECT_NAMES:
+        eff = get_effect(name)
+        assert eff.name == name and eff.module.startswith("tuner.effects.")
+        assert len(set(eff.names)) == eff.n_params
+        for p in eff.parameters:
+            assert p.unit and p.description
+            assert p.lower <= p.default <= p.upper, (name, p.name)
+            lo, hi = p.truth
+            assert p.lower <= min(lo, hi) and max(lo, hi) <= p.upper, (name, p.name, "truth outside bounds")
+    with pytest.raises(ValueError, match="unknown effect"):
+        get_effect("bump_stop")
+    with pytest.raises(ValueError, match="has no parameter"):
+        get_effect("end_stop").values(gap=0.01)
+
+
+def test_candidates_per_baseline():
+    seat_cands, seat_skip = candidates_for("seat")
+    assert {e.name for e in seat_cands} == {"end_stop", "free_play", "payload_compliance", "digressive_damping",
+                                           "stiction", "hysteresis", "frame_mode"}
+    assert set(seat_skip) == {"coulomb_friction", "cubic_stiffness", "asymmetric_damping", "bushing_compliance"}
+    assert "F_0" in seat_skip["coulomb_friction"]
+    lin_cands, lin_skip = candidates_for("seat_linear")
+    assert set(lin_skip) == {"free_play", "digressive_damping"}          # act on the damper chain
+    assert "coulomb_friction" in {e.name for e in lin_cands}
+    with pytest.raises(ValueError, match="unknown baseline"):
+        get_baseline("quarter_car")
+
+
+def test_none_reproduces_the_seat_simulator_bit_for_bit(base_acc):
+    params = np.vstack([seat.parameter_matrix(), seat.parameter_matrix(C_1=900.0, F_0=4.0, K_b2=90e3)])
+    ref = simulate_seat(params, base_acc, 200.0, outputs=("seat_acc", "travel", "rel_vel"))
+    mine = simulate_effect(NONE, from_seat_parameters(params), None, base_acc, 200.0, outputs=OUTPUTS)
+    for name in OUTPUTS:
+        assert np.array_equal(mine[name], ref[name]), name
+
+
+@pytest.mark.parametrize("name", ISSUE_VOCABULARY)
+def test_zero_strength_reproduces_the_baseline_exactly(name, base_acc):
+    eff = get_effect(name)
+    for baseline in BASELINES.values():
+        full = baseline.full(np.array([[p.initial for p in baseline.free]]))
+        if baseline.name == "seat":
+            full = seat_defaults()
+        ref = simulate_effect(NONE, full, None, base_acc, 200.0, outputs=OUTPUTS)
+        off = simulate_effect(eff, full, eff.off_values()[None, :], base_acc, 200.0, outputs=OUTPUTS)
+        assert not off.unstable[0]
+        for out in OUTPUTS:
+            assert np.array_equal(off[out], ref[out]), (name, baseline.name, out)
+
+
+@pytest.mark.parametrize("name", ISSUE_VOCABULARY)
+def test_plausible_strength_changes_the_response(name, base_acc):
+    eff = get_effect(name)
+    full = seat_defaults() if name not in ("bushing_compliance",) else \
+        get_baseline("seat_linear").full(np.array([[20e3, 700.0]]))
+    ref = simulate_effect(NONE, full, None, base_acc, 200.0)
+    on = simulate_effect(eff, full, eff.truth_values(0.5)[None, :], base_acc, 200.0)
+    assert not on.unstable[0]
+    rel = np.sqrt(np.mean((on["seat_acc"] - ref["seat_acc"]) ** 2) / np.mean(ref["seat_acc"] ** 2))
+    assert rel > 0.005, f"{name} at strength 0.5 changes the seat acceleration by only {rel:.2%}"
+
+
+def test_batch_split_and_threads_do_not_change_results(base_acc):
+    eff = get_effect("hysteresis")
+    rng = np.random.default_rng(3)
+    n = 70
+    full = np.repeat(seat_defaults(), n, axis=0) * rng.uniform(0.85, 1.15, (n, len(NAMES)))
+    full[:, 0] = 65.0
+    E = np.column_stack([rng.uniform(5, 40, n), rng.uniform(0.5e-3, 3e-3, n)])
+    whole = simulate_effect(eff, full, E, base_acc, 200.0, threads=1)["seat_acc"]
+    threaded = simulate_effect(eff, full, E, base_acc, 200.0, threads=2)["seat_acc"]
+    parts = np.vstack([simulate_effect(eff, full[s], E[s], base_acc, 200.0, threads=1)["seat_acc"]
+                       for s in (slice(0, 7), slice(7, 40), slice(40, n))])
+    assert np.array_equal(whole, threaded) and np.array_equal(whole, parts)
+
+
+def test_unstable_sets_are_flagged_not_raised(base_acc):
+    eff = get_effect("digressive_damping")
+    full = np.repeat(seat_defaults(), 2, axis=0)
+    full[1, NAMES.index("C_2")] = 60.0                           # K_b/C_2 = 1000 1/s, then / 0.1 on blow-off
+    r = simulate_effect(eff, full, np.array([[0.1, 0.5], [0.1, 0.1]]), base_acc, 200.0)
+    assert list(r.unstable) == [False, True]
+    assert np.all(np.isnan(r["seat_acc"][1])) and np.all(np.isfinite(r["seat_acc"][0]))
+    with pytest.raises(ValueError, match="shape"):
+        simulate_effect(eff, full, np.zeros((2, 3)), base_acc, 200.0)
+
+
+def test_end_stop_is_silent_inside_the_clearance(base_acc):
+    full = seat_defaults()
+    ref = simulate_effect(NONE, full, None, base_acc, 200.0)
+    clearance = 1.01 * float(np.max(np.abs(ref["travel"])))
+    r = simulate_effect(get_effect("end_stop"), full, np.array([[clearance, 2e5]]), base_acc, 200.0)
+    assert np.array_equal(r["seat_acc"], ref["seat_acc"])
+    hit = simulate_effect(get_effect("end_stop"), full, np.array([[0.5 * clearance, 2e5]]), base_acc, 200.0)
+    assert np.max(np.abs(hit["travel"])) < np.max(np.abs(ref["travel"]))
+
+
+def test_simple_effects_are_what_001_already_has(base_acc):
+    """coulomb_friction and cubic_stiffness on the linear seat = the 001 terms F_0 and K_s3 (why they
+    are not candidates for the seat baseline)."""
+    lin = get_baseline("seat_linear").full(np.array([[20e3, 700.0]]))
+    with_f0 = lin.copy()
+    with_f0[0, NAMES.index("F_0")] = 15.0
+    a = simulate_effect(get_effect("coulomb_friction"), lin, np.array([[15.0]]), base_acc, 200.0)["seat_acc"]
+    b = simulate_effect(NONE, with_f0, None, base_acc, 200.0)["seat_acc"]
+    np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * np.max(np.abs(b)))
+    with_k3 = lin.copy()
+    with_k3[0, NAMES.index("K_s3")] = 2e7
+    a = simulate_effect(get_effect("cubic_stiffness"), lin, np.array([[2e7]]), base_acc, 200.0)["seat_acc"]
+    b = simulate_effect(NONE, with_k3, None, base_acc, 200.0)["seat_acc"]
+    np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * np.max(np.abs(b)))
+
+
+def test_stiff_bushing_and_frame_tend_to_the_baseline(base_acc):
+    lin = get_baseline("seat_linear").full(np.array([[20e3, 700.0]]))
+    ref = simulate_effect(NONE, lin, None, base_acc, 200.0)["seat_acc"]
+    soft = simulate_effect(get_effect("bushing_compliance"), lin, np.array([[30e3]]), base_acc, 200.0)["seat_acc"]
+    stiff = simulate_effect(get_effect("bushing_compliance"), lin, np.array([[900e3]]), base_acc, 200.0)["seat_acc"]
+    err = lambda a: float(np.sqrt(np.mean((a - ref) ** 2) / np.mean(ref ** 2)))  # noqa: E731
+    assert err(stiff) < 0.2 * err(soft)
+    full = seat_defaults()
+    ref = simulate_effect(NONE, full, None, base_acc, 200.0)
+    fr = get_effect("frame_mode")
+    soft = simulate_effect(fr, full, np.array([[15.0, 0.05, 10.0]]), base_acc, 200.0)
+    stiff = simulate_effect(fr, full, np.array([[150.0, 0.05, 10.0]]), base_acc, 200.0)
+    e = lambda r: float(np.sqrt(np.mean((r["seat_acc"] - ref["seat_acc"]) ** 2)))  # noqa: E731
+    assert e(stiff) < 0.2 * e(soft)
+
+
+def test_payload_compliance_conserves_the_static_mass(base_acc):
+    """The low-frequency transmissibility is the rigid one: the total mass is still m."""
+    full = seat_defaults()
+    full[0, NAMES.index("F_0")] = 0.0
+    full[0, NAMES.index("K_s3")] = 0.0
+    t = np.arange(4000) / 200.0
+    slow = 0.05 * np.sin(2 * np.pi * 0.3 * t)                   # far below every resonance
+    ref = simulate_effect(NONE, full, None, slow, 200.0)["seat_acc"][0, 1000:]
+    pay = simulate_effect(get_effect("payload_compliance"), full, np.array([[0.7, 6.0, 0.2]]), slow, 200.0)
+    np.testing.assert_allclose(pay["seat_acc"][0, 1000:], ref, rtol=0, atol=0.02 * np.max(np.abs(ref)))
+
+
+def test_effect_problem_coordinates_round_trip():
+    problem = EffectProblem(get_baseline("seat"), get_effect("stiction"), records=())
+    assert problem.names == ("K_s1", "K_s3", "K_b", "C_s", "C_1", "C_2", "F_0",
+                             "F_static_excess_N", "v_stribeck_m_s")
+    x = problem.to_search(dict(zip(NAMES, seat_defaults()[0])), [12.0, 0.01])
+    base, eff = problem.as_dicts(x)
+    assert math.isclose(base["K_s3"], seat.DEFAULTS["K_s3"], rel_tol=1e-12)
+    assert math.isclose(eff["v_stribeck_m_s"], 0.01, rel_tol=1e-12) and base["m"] == 65.0
+    assert np.all(problem.lower < problem.upper)
+    assert problem.free[1].unit.startswith("log10")            # K_s3 is searched on a log scale
+    assert np.allclose(coefficients(seat_defaults()), seat.derived_coefficients(seat.parameter_matrix()))
+
+
+def test_effect_problem_works_with_the_project_solvers():
+    """EffectProblem duck-types tuner.problems.Problem: the GA and the local search accept it."""
+    from tuner.blind import make_case
+    from tuner.solvers import get_solver
+
+    case = make_case("end_stop", 0.5, seed=47, duration_s=6.0)
+    problem = EffectProblem(get_baseline("seat"), get_effect("end_stop"), case.train)
+    ga = get_solver("ga", islands=2, subpopulation=4, generations=2).solve(problem, seed=3, x0=problem.x0)
+    assert ga.n_evaluations == 16 and np.isfinite(ga.f) and ga.names == problem.names
+    local = get_solver("local", max_evaluations=60).solve(problem, seed=3, x0=np.asarray(ga.x))
+    assert local.f <= ga.f
+    lsq = get_solver("local", method="least_squares", max_evaluations=120).solve(problem, seed=3, x0=np.asarray(ga.x))
+    assert lsq.f <= ga.f
+    r = problem.residuals(np.vstack([problem.x0, problem.x0]))
+    assert r.shape[0] == 2 and np.allclose(np.sum(r ** 2, axis=1), problem.evaluate(problem.x0[None]).F[0])

@@ -1,0 +1,59 @@
+"""The effects library: additions to a baseline seat model that the diagnosis tries one at a time.
+
+Each effect is one module with its parameters (name, SI unit, default, bounds, "off" value), extra
+states and one numba right-hand side composing the baseline equations with its own terms (see
+``tuner.effects.base``); ``tuner.effects.kernel`` compiles baseline + effect into a batched RK4
+kernel. To add an effect: write a module like ``end_stop.py`` that defines ``EFFECT`` and list it in
+``_MODULES`` below.
+
+Names: ``end_stop``, ``free_play``, ``payload_compliance``, ``digressive_damping``, ``stiction``,
+``hysteresis``, ``frame_mode``; and, for simpler baselines than 001's (``seat_linear``),
+``coulomb_friction``, ``cubic_stiffness``, ``asymmetric_damping``, ``bushing_compliance``.
+"""
+from __future__ import annotations
+
+import importlib
+
+from .base import Effect, EffectParameter
+from .baselines import BASELINES, Baseline, get_baseline
+
+_MODULES = ("end_stop", "free_play", "payload_compliance", "digressive_damping", "stiction", "hysteresis",
+            "frame_mode", "coulomb_friction", "cubic_stiffness", "asymmetric_damping", "bushing_compliance")
+
+EFFECTS: dict[str, Effect] = {}
+for _m in _MODULES:
+    _e = importlib.import_module(f"{__name__}.{_m}").EFFECT
+    EFFECTS[_e.name] = _e
+NONE: Effect = importlib.import_module(f"{__name__}.none").EFFECT
+EFFECT_NAMES = tuple(EFFECTS)
+
+
+def get_effect(name: str) -> Effect:
+    """An effect by name ('none' is the baseline alone)."""
+    if name == NONE.name:
+        return NONE
+    try:
+        return EFFECTS[name]
+    except KeyError:
+        raise ValueError(f"unknown effect {name!r}; choose from {', '.join(EFFECT_NAMES)}") from None
+
+
+def candidates_for(baseline: Baseline | str, names=None) -> tuple[list[Effect], dict]:
+    """(effects that are candidates for ``baseline``, {name: why not} for the others). ``names``
+    restricts the set (unknown names raise ValueError)."""
+    base = get_baseline(baseline) if isinstance(baseline, str) else baseline
+    if isinstance(names, str):
+        names = (names,)
+    chosen = [get_effect(n) for n in names] if names is not None else list(EFFECTS.values())
+    ok, skipped = [], {}
+    for eff in chosen:
+        applies, why = eff.applies_to(base)
+        if applies:
+            ok.append(eff)
+        else:
+            skipped[eff.name] = why
+    return ok, skipped
+
+
+__all__ = ["BASELINES", "Baseline", "EFFECTS", "EFFECT_NAMES", "Effect", "EffectParameter", "NONE",
+           "candidates_for", "get_baseline", "get_effect"]

@@ -1,0 +1,41 @@
+"""Digressive damping: damper blow-off above a knee velocity.
+
+The damper's force-velocity line of slope C (C_1 rebound, C_2 compression) bends at the knee velocity
+v_k to a slope r C (r < 1: a blow-off valve opens). In 001's chain the damper velocity follows from
+the bushing force F_c = K_b y: u = F_c / C below the knee force C v_k and u = v_k + (|F_c|/C - v_k)/r
+above it, so the chain equation becomes dy/dt = v - u. Shows as a gap at large relative velocity
+(the model over-damps fast strokes). Off: r = 1.
+"""
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from .base import Effect, EffectParameter, baseline_terms
+
+NAME = "digressive_damping"
+PARAMETERS = (
+    EffectParameter("v_knee_m_s", "m/s", 0.1, 0.01, 0.5, 0.1, "damper velocity where blow-off starts", log=True,
+                    truth=(0.12, 0.06)),
+    EffectParameter("slope_ratio", "-", 0.5, 0.1, 1.0, 1.0, "slope above the knee over the slope below it",
+                    truth=(0.5, 0.25)),
+)
+
+
+@nb.njit(inline="always")
+def rhs(x, v, y, s0, s1, s2, q, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, p0, p1, p2, p3):
+    dx, dv, dy, acc = baseline_terms(x, v, y, q, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale)
+    u = v - dy                                   # damper velocity of the linear damper, = F_c / C
+    excess = max(abs(u) - p0, 0.0)
+    du = (1.0 / p1 - 1.0) * math.copysign(excess, u)
+    return dx, dv, dy - du, 0.0, 0.0, 0.0, acc, x, v
+
+
+def fastest_rate(coef, eff, fscale):
+    return np.maximum(coef[:, 5], coef[:, 6]) / np.maximum(eff[:, 1], 1e-12)
+
+
+EFFECT = Effect(NAME, "damper blow-off above a knee velocity", PARAMETERS, (), rhs, __name__, fastest_rate,
+                requires=("damper_chain",), regime_hint="large relative velocity")

@@ -1,0 +1,49 @@
+"""Frame mode: a structural resonance of the seat frame between the base and the suspension.
+
+The suspension stands on a frame of modal mass m_f that is a spring-damper (f_f, zeta_f) on the
+base: with r the frame deflection (frame top minus base), m_f (q'' + r'') = -k_f r - c_f r' + F_susp,
+and the suspension sees the base acceleration q'' + r''. The travel sensor (pan to base) reads x + r.
+Extra states r [m], r' [m/s]. Shows as a gap above ~8 Hz, peaking near f_f. Off: f_f = inf (a rigid
+frame; the kernel branches on it).
+"""
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from .base import Effect, EffectParameter, baseline_terms
+
+NAME = "frame_mode"
+PARAMETERS = (
+    EffectParameter("f_frame_hz", "Hz", 25.0, 8.0, 80.0, math.inf, "frame resonance (on a rigid base, no seat)",
+                    log=True, truth=(28.0, 18.0)),
+    EffectParameter("zeta_frame", "-", 0.05, 0.01, 0.5, 0.05, "damping ratio of the frame mode", log=True,
+                    truth=(0.06, 0.04)),
+    EffectParameter("m_frame_kg", "kg", 10.0, 1.0, 60.0, 10.0, "modal mass of the frame", log=True,
+                    truth=(15.0, 8.0)),
+)
+
+
+@nb.njit(inline="always")
+def rhs(x, v, y, s0, s1, s2, q, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, p0, p1, p2, p3):
+    dx, dv, dy, acc = baseline_terms(x, v, y, q, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale)
+    if p0 > 1e300:                                  # rigid frame: the baseline exactly
+        return dx, dv, dy, 0.0, 0.0, 0.0, acc, x, v
+    w = 2.0 * math.pi * p0
+    rdd = -w * w * s0 - 2.0 * p1 * w * s1 - acc / (inv_m * p2) - q
+    return dx, dv - rdd, dy, s1, rdd, 0.0, acc, x + s0, v + s1
+
+
+def fastest_rate(coef, eff, fscale):
+    inv_m, k_s1, k_b = coef[:, 0], coef[:, 1], coef[:, 3]
+    f = np.where(np.isfinite(eff[:, 0]), eff[:, 0], 0.0)
+    w = 2 * np.pi * f
+    m_f = np.maximum(eff[:, 2], 1e-12)
+    coupled = np.sqrt(w * w + np.abs(k_s1 + k_b) / m_f + np.abs(k_s1 + k_b) * inv_m)
+    return coupled + 2 * eff[:, 1] * w
+
+
+EFFECT = Effect(NAME, "a structural resonance of the seat frame between base and suspension", PARAMETERS,
+                ("frame_defl_m", "frame_rate_m_s"), rhs, __name__, fastest_rate, regime_hint="above 8 Hz")

@@ -1,0 +1,39 @@
+"""Hysteresis: rate-independent rubber hysteresis (Dahl model).
+
+F_h = F_h,max z with dz/dt = (v - z |v|) / delta: z runs between -1 and 1, reaching its bound after
+a stroke of a few delta whatever the speed (rate independent); small strokes see a pre-sliding
+stiffness F_h,max / delta, large ones a friction-like force F_h,max. Extra state z [-]. Shows as a
+gap at small amplitude (added stiffness) and at reversals. Off: F_h,max = 0.
+"""
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from .base import Effect, EffectParameter, baseline_terms
+
+NAME = "hysteresis"
+PARAMETERS = (
+    EffectParameter("F_hyst_N", "N", 20.0, 0.5, 120.0, 0.0, "saturated hysteretic force", log=True,
+                    truth=(15.0, 35.0)),
+    EffectParameter("delta_hyst_m", "m", 1.5e-3, 0.3e-3, 10e-3, 1.5e-3, "characteristic stroke of the hysteresis",
+                    log=True, truth=(2.0e-3, 1.0e-3)),
+)
+V_MAX_M_S = 0.5       # relative speed assumed for the stability estimate of dz/dt
+
+
+@nb.njit(inline="always")
+def rhs(x, v, y, s0, s1, s2, q, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, p0, p1, p2, p3):
+    dx, dv, dy, acc = baseline_terms(x, v, y, q, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale)
+    a = acc - p0 * s0 * inv_m
+    return dx, a - q, dy, (v - s0 * abs(v)) / p1, 0.0, 0.0, a, x, v
+
+
+def fastest_rate(coef, eff, fscale):
+    inv_m, k_s1, k_b = coef[:, 0], coef[:, 1], coef[:, 3]
+    presliding = np.sqrt(np.abs(k_s1 + k_b + eff[:, 0] / eff[:, 1]) * inv_m)
+    return np.maximum(V_MAX_M_S / eff[:, 1], presliding)
+
+
+EFFECT = Effect(NAME, "rate-independent rubber hysteresis (Dahl)", PARAMETERS, ("z_hyst",), rhs, __name__,
+                fastest_rate, regime_hint="small amplitude and reversals")

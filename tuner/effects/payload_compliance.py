@@ -1,0 +1,51 @@
+"""Payload compliance: the mass on the seat is not rigid (sandbags, a cushion, a body).
+
+A fraction phi of the mass m rides on the pan through a spring-damper of natural frequency f_p and
+damping ratio zeta_p (relative to the pan); the rest, m (1 - phi), is the pan itself. Extra states:
+u = payload minus pan displacement [m] and its rate [m/s]. The pan accelerometer reads
+a = (-F_susp/m + phi (w^2 u + 2 zeta w u')) / (1 - phi), w = 2 pi f_p. Shows as a gap around and
+above f_p (a notch-and-peak pattern). Off: phi = 0 (then the payload states are driven but carry
+no force).
+"""
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from .base import Effect, EffectParameter, baseline_terms
+
+NAME = "payload_compliance"
+PARAMETERS = (
+    EffectParameter("payload_fraction", "-", 0.5, 0.02, 0.9, 0.0, "share of the mass m riding on the compliance",
+                    truth=(0.5, 0.8)),
+    EffectParameter("f_payload_hz", "Hz", 6.0, 1.5, 25.0, 6.0, "natural frequency of the payload on its compliance",
+                    log=True, truth=(8.0, 5.0)),
+    EffectParameter("zeta_payload", "-", 0.25, 0.02, 1.0, 0.25, "damping ratio of the payload compliance",
+                    log=True, truth=(0.3, 0.2)),
+)
+
+
+@nb.njit(inline="always")
+def rhs(x, v, y, s0, s1, s2, q, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, p0, p1, p2, p3):
+    dx, dv, dy, acc = baseline_terms(x, v, y, q, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale)
+    w = 2.0 * math.pi * p1
+    rel = w * w * s0 + 2.0 * p2 * w * s1          # payload spring + damper force per unit payload mass
+    a = (acc + p0 * rel) / (1.0 - p0)
+    return dx, a - q, dy, s1, -rel - a, 0.0, a, x, v
+
+
+def fastest_rate(coef, eff, fscale):
+    inv_m, k_s1, k_b, c_s, f_0 = coef[:, 0], coef[:, 1], coef[:, 3], coef[:, 4], coef[:, 7]
+    pan = 1.0 / np.maximum(1.0 - eff[:, 0], 1e-12)            # m / m_pan
+    w = 2 * np.pi * eff[:, 1]
+    mech = np.sqrt(np.abs(k_s1 + k_b) * inv_m * pan) + c_s * inv_m * pan
+    payload = w * np.sqrt(pan) + 2 * eff[:, 2] * w * pan
+    friction = f_0 * inv_m * fscale * pan
+    return np.maximum.reduce([mech, payload, friction])
+
+
+EFFECT = Effect(NAME, "a pan mass plus a payload on a spring-damper (sandbags, cushion)", PARAMETERS,
+                ("payload_rel_m", "payload_rel_vel_m_s"), rhs, __name__, fastest_rate,
+                regime_hint="around and above the payload frequency")
