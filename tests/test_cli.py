@@ -104,3 +104,24 @@ def test_diagnose_on_bundled_story_writes_the_report(tmp_path):
     r = tuner("diagnose", "--train", paths["highway_85kmh"], "--holdout", paths["gravel_60kmh"],
               "--effects", "end_stops", "--json", tmp_path / "x.json")
     assert r.returncode == 2 and "did you mean" not in r.stderr and "end_stop" in r.stderr
+
+
+def test_identify_time_domain_with_polish_recovers_the_generator_and_reports_identifiability(tmp_path):
+    r = tuner("identify", ROOT / "problems" / "c1c2_identify_time.toml", "--polish", "--out", tmp_path, "--quiet")
+    assert r.returncode == 0, r.stderr
+    res = json.loads((tmp_path / "result.json").read_text())
+    got = {n: v["value"] for n, v in res["params"].items()}
+    from tuner.models import seat
+    for name in ("K_s1", "C_1", "C_2", "F_0"):              # the generator's truth is Table 3
+        assert got[name] == pytest.approx(seat.DEFAULTS[name], rel=0.02), name
+    assert "series" in r.stdout and "identifiability" in res
+    assert "Identifiability" in (tmp_path / "summary.md").read_text()
+
+
+def test_sensitivity_command_writes_table5_layout(tmp_path):
+    r = tuner("sensitivity", ROOT / "problems" / "c1c2_match.toml", "--records", DATA / "highway_85kmh.csv",
+              DATA / "gravel_60kmh.csv", "--out", tmp_path)
+    assert r.returncode == 0, r.stderr
+    doc = json.loads((tmp_path / "sensitivity.json").read_text())
+    assert "K_s1" in (tmp_path / "sensitivity.md").read_text()
+    assert (tmp_path / "sensitivity.png").stat().st_size > 0 and doc
