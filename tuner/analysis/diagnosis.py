@@ -71,6 +71,7 @@ from ..effects.baselines import UNITS as BASELINE_UNITS
 from ..effects.kernel import simulate_effect
 from ..effects.problem import EffectProblem, fit
 from ..errors import TunerInputError
+from ..io.jsonable import to_jsonable as _plain
 from ..parallel import SerialBackend, make_backend
 from ..signals.spectra import third_octave_bands, welch_psd
 from ..signals.weighting import weighted_rms
@@ -172,22 +173,6 @@ class DiagnosisReport:
         """PNG figures into ``out_dir``: residual PSDs, residual against travel and velocity, candidate
         shrink. Returns the paths written."""
         return _plot_report(self, out_dir)
-
-
-def _plain(obj):
-    if isinstance(obj, dict):
-        return {str(k): _plain(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_plain(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _plain(obj.tolist())
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, (np.floating, float)):
-        return float(obj)
-    return obj
 
 
 # ------------------------------------------------------------------------------------ checks

@@ -62,8 +62,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import stats
 
+from ..io.jsonable import to_jsonable as _jsonable
 from ..models import seat
-from .sensitivity import _jsonable
 
 OBJECTIVES = ("both", "time", "rms")
 RANK_RTOL = 1e-3           # s_i > RANK_RTOL * s_max counts towards the rank (see module docstring)

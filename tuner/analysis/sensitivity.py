@@ -53,6 +53,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..io.jsonable import to_jsonable as _jsonable
 from ..models import seat
 from ..models.seat_simulator import simulate_seat
 from ..problems.objectives import weighted_rms
@@ -84,23 +85,6 @@ PAPER_TABLE5: dict[str, dict[str, float]] = {
 PAPER_RANKING: tuple[str, ...] = tuple(sorted(PAPER_TABLE5, key=lambda n: -PAPER_TABLE5[n]["average"]))
 
 WEIGHTINGS = ("paper", "wk")
-
-
-def _jsonable(obj):
-    """numpy values -> plain Python for json (inf/nan kept as floats)."""
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, np.floating):
-        return float(obj)
-    return obj
 
 
 def _label(name: str) -> str:

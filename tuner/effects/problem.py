@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..parallel import SerialBackend, split_rows
-from ..problems.problem import Evaluation, FreeParameter
+from ..problems.problem import Evaluation, FreeParameter, ParameterSpace
 from .base import Effect
 from .baselines import LOG_SCALED, NAMES, Baseline
 from .kernel import simulate_effect
@@ -49,7 +49,7 @@ class Coordinate:
 
 
 @dataclass(frozen=True)
-class EffectProblem:
+class EffectProblem(ParameterSpace):
     baseline: Baseline
     effect: Effect
     records: tuple
@@ -78,22 +78,6 @@ class EffectProblem:
         return tuple(FreeParameter(c.name, float(c.to_search(c.initial)), float(c.to_search(c.lower)),
                                    float(c.to_search(c.upper)), ("log10 " + c.unit) if c.log else c.unit)
                      for c in self.coordinates)
-
-    @property
-    def names(self) -> tuple:
-        return tuple(c.name for c in self.coordinates)
-
-    @property
-    def lower(self) -> np.ndarray:
-        return np.array([p.lower for p in self.free])
-
-    @property
-    def upper(self) -> np.ndarray:
-        return np.array([p.upper for p in self.free])
-
-    @property
-    def x0(self) -> np.ndarray:
-        return np.array([p.initial for p in self.free])
 
     @property
     def n_effect(self) -> int:

@@ -43,22 +43,10 @@ class Evaluation:
         return ~self.failed & np.all(self.G <= 0, axis=1)
 
 
-@dataclass(frozen=True)
-class Problem:
-    name: str
-    kind: str                          # "identify" | "optimize"
-    free: tuple                        # FreeParameter, ...
-    fixed: dict                        # name -> SI value of the other model parameters
-    records: tuple                     # Recording, ...
-    objective: object
-    objective_name: str
-    constraints: tuple = ()            # (name, constraint), ...
-    description: str = ""
-    source: str = "<python>"
-    options: dict = field(default_factory=dict)
-    model: str = "seat"
+class ParameterSpace:
+    """What every solver asks of a problem besides ``evaluate``: names, bounds and start of ``self.free``
+    (FreeParameter-like: name, initial, lower, upper) and the number of ``self.constraints``."""
 
-    # ----- shape -----------------------------------------------------------------
     @property
     def names(self) -> tuple:
         return tuple(p.name for p in self.free)
@@ -76,13 +64,29 @@ class Problem:
         return np.array([p.initial for p in self.free])
 
     @property
+    def n_constraints(self) -> int:
+        return len(self.constraints)
+
+
+@dataclass(frozen=True)
+class Problem(ParameterSpace):
+    name: str
+    kind: str                          # "identify" | "optimize"
+    free: tuple                        # FreeParameter, ...
+    fixed: dict                        # name -> SI value of the other model parameters
+    records: tuple                     # Recording, ...
+    objective: object
+    objective_name: str
+    constraints: tuple = ()            # (name, constraint), ...
+    description: str = ""
+    source: str = "<python>"
+    options: dict = field(default_factory=dict)
+    model: str = "seat"
+
+    @property
     def objective_unit(self) -> str:
         from .objectives import UNITS
         return UNITS.get(self.objective_name, "-")
-
-    @property
-    def n_constraints(self) -> int:
-        return len(self.constraints)
 
     def with_records(self, records) -> "Problem":
         return replace(self, records=tuple(records))

@@ -14,11 +14,11 @@ from typing import Callable
 
 import numpy as np
 
-from .problem import Evaluation, FreeParameter
+from .problem import Evaluation, FreeParameter, ParameterSpace
 
 
 @dataclass(frozen=True)
-class VehicleProblem:
+class VehicleProblem(ParameterSpace):
     name: str
     free: tuple                                # FreeParameter, ...
     objective: Callable                        # (X (N, n_free), backend) -> (F (N,), failed (N,), extras dict)
@@ -30,25 +30,6 @@ class VehicleProblem:
     model: str = "vehicle"
     options: dict = field(default_factory=dict)
 
-    @property
-    def names(self) -> tuple:
-        return tuple(p.name for p in self.free)
-
-    @property
-    def lower(self) -> np.ndarray:
-        return np.array([p.lower for p in self.free])
-
-    @property
-    def upper(self) -> np.ndarray:
-        return np.array([p.upper for p in self.free])
-
-    @property
-    def x0(self) -> np.ndarray:
-        return np.array([p.initial for p in self.free])
-
-    @property
-    def n_constraints(self) -> int:
-        return len(self.constraints)
 
     def evaluate(self, X, backend=None) -> Evaluation:
         X = np.atleast_2d(np.asarray(X, dtype=float))
