@@ -155,8 +155,8 @@ def stage_match(args, params, log, out_dir):
     report.plot_landscape(prob, grid, fig, points=[
         ("original damper (653.6, 429.5)", (ORIGINAL["C_1"], ORIGINAL["C_2"]), "ws"),
         ("paper's optimum (891.8, 329.5)", paper_point, "mD"),
-        (f"tuner optimum ({best_name})", best_x, "r*"),
-        ("grid optimum", x_grid, "c^")])
+        ("grid optimum", x_grid, "c^"),
+        (f"tuner optimum ({best_name})", best_x, "r*")])
     return {"grid": {"n": n, "x": x_grid.tolist(), "f": f_grid, "time_s": grid_time},
             "solvers": solvers, "best": best_name, "figure": fig.name,
             "paper_point": {"f": float(ev.F[0]), "travel_ratio": float(ev.extras["travel_ratio"][0])},

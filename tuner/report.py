@@ -120,7 +120,7 @@ def plot_landscape(problem, grid, path, points=()):
     from .io.atomic import atomic_path
 
     a, b, F, G = grid
-    fig, ax = plt.subplots(figsize=(6.4, 5))
+    fig, ax = plt.subplots(figsize=(6.4, 5.6))
     finite = np.isfinite(F)
     cs = ax.contourf(a, b, np.where(finite, F, np.nan).T, levels=24, cmap="viridis")
     fig.colorbar(cs, ax=ax, label=f"{problem.objective_name} [{_unit(problem)}]")
@@ -128,16 +128,20 @@ def plot_landscape(problem, grid, path, points=()):
         ax.contour(a, b, G.T, levels=[0.0], colors="red", linewidths=2)
         ax.plot([], [], color="red", label="constraint boundary")
         ax.contourf(a, b, G.T, levels=[0, np.inf], colors="none", hatches=["//"])
+    elif problem.constraints and np.all(G <= 0):
+        worst = float(np.max(G[np.isfinite(G)])) if np.any(np.isfinite(G)) else float("nan")
+        ax.text(0.02, 0.02, f"constraints satisfied everywhere in the box\n(largest constraint value {worst:+.3f}; "
+                "<= 0 is feasible)", transform=ax.transAxes, fontsize=8, color="white", va="bottom")
     for label, x, marker in points:
-        ax.plot(x[0], x[1], marker, ms=9, mec="white", label=label)
+        ax.plot(x[0], x[1], marker, ms=10, mec="black", label=label, clip_on=False, zorder=5)
     p0, p1 = problem.free
     ax.set_xlabel(f"{p0.name} [{p0.unit}]")
     ax.set_ylabel(f"{p1.name} [{p1.unit}]")
     ax.set_title(f"{problem.name}: {problem.objective_name} over {p0.name} x {p1.name}")
-    ax.legend(loc="best", fontsize=8)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=8, frameon=False)
     fig.tight_layout()
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=120, format="png")
+        fig.savefig(tmp, dpi=120, format="png", bbox_inches="tight")
     plt.close(fig)
 
 

@@ -100,8 +100,8 @@ def write_outputs(problem, result, out_dir, *, jobs: int = 1, backend=None, iden
                          f"{100 * (result.f - f_grid) / f_grid:+.3f} % from it."))
         files["landscape"] = out / "landscape.png"
         report.plot_landscape(problem, grid, files["landscape"],
-                              points=[("initial", problem.x0, "ws"), (f"{result.solver} optimum", result.x, "r*"),
-                                      ("grid optimum", x_grid, "c^")])
+                              points=[("initial", problem.x0, "ws"), ("grid optimum", x_grid, "c^"),
+                                      (f"{result.solver} optimum", result.x, "r*")])
     report.plot_convergence(result, files["convergence"])
     atomic_write_text(files["json"], json.dumps(payload, indent=2))
     atomic_write_text(files["summary"], report.summary_markdown(problem, result, sections))
