@@ -16,6 +16,11 @@ from ..models.seat_simulator import simulate_seat
 from ..parallel import SerialBackend, split_rows
 
 
+# At most this many parameter sets per simulator call: bounds the output buffers (256 kB per set for
+# three 40 s records) without costing speed, since the kernel's SIMD chunks are 32 sets.
+MAX_CHUNK_ROWS = 512
+
+
 @dataclass(frozen=True)
 class FreeParameter:
     name: str
@@ -170,12 +175,12 @@ class Problem(ParameterSpace):
                 bad |= sim["_unstable"]
             r[bad] = np.nan
             return r
-        return np.concatenate(backend.map(chunk, split_rows(len(X), backend.jobs)))
+        return np.concatenate(backend.map(chunk, split_rows(len(X), max(backend.jobs, -(-len(X) // MAX_CHUNK_ROWS)))))
 
     def evaluate(self, X, backend=None) -> Evaluation:
         X = np.atleast_2d(np.asarray(X, dtype=float))
         backend = backend or SerialBackend()
-        chunks = split_rows(len(X), backend.jobs)
+        chunks = split_rows(len(X), max(backend.jobs, -(-len(X) // MAX_CHUNK_ROWS)))
         threads = 1 if backend.jobs > 1 or backend.name == "serial" else None
         parts = backend.map(lambda s: self._evaluate_chunk(X[s], threads), chunks)
         F = np.concatenate([p[0] for p in parts])
