@@ -125,3 +125,16 @@ def test_sensitivity_command_writes_table5_layout(tmp_path):
     doc = json.loads((tmp_path / "sensitivity.json").read_text())
     assert "K_s1" in (tmp_path / "sensitivity.md").read_text()
     assert (tmp_path / "sensitivity.png").stat().st_size > 0 and doc
+
+
+def test_warm_start_from_a_ga_result_polishes_it(tmp_path):
+    r = tuner("optimize", "--out", tmp_path / "ga", "--quiet")
+    assert r.returncode == 0, r.stderr
+    r = tuner("optimize", "--solver", "local", "--warm-start", tmp_path / "ga" / "result.json", "--out", tmp_path / "loc",
+              "--quiet")
+    assert r.returncode == 0, r.stderr
+    ga = json.loads((tmp_path / "ga" / "result.json").read_text())
+    loc = json.loads((tmp_path / "loc" / "result.json").read_text())
+    assert loc["f"] <= ga["f"] * (1 + 1e-9) and loc["feasible"]
+    r = tuner("optimize", "--warm-start", tmp_path / "nope.json", "--out", tmp_path / "x")
+    assert r.returncode == 2 and "--warm-start" in r.stderr

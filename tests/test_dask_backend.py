@@ -42,3 +42,17 @@ def test_dask_without_scheduler_is_a_clear_error():
     from tuner.errors import TunerInputError
     with pytest.raises(TunerInputError, match="--scheduler"):
         make_backend(2, "dask")
+
+
+def test_diagnosis_candidate_fits_on_dask_equal_local(client):
+    """The diagnosis's candidate fits are the units of work on a cluster; same seed, same verdict."""
+    from tuner.analysis.diagnosis import run_diagnosis
+    from tuner.blind import make_case
+    case = make_case("end_stop", 0.6, seed=44, duration_s=6.0)
+    effects = ("end_stop", "stiction")
+    on_dask = run_diagnosis(case.train, case.holdout, seed=7, effects=effects,
+                            backend=make_backend(backend="dask", scheduler=client))
+    local = run_diagnosis(case.train, case.holdout, seed=7, effects=effects, jobs=1)
+    a, b = on_dask.to_dict(), local.to_dict()
+    assert a["verdict"]["effect"] == b["verdict"]["effect"] == "end_stop"
+    assert [c["holdout_gap"] for c in a["candidates"]] == [c["holdout_gap"] for c in b["candidates"]]

@@ -121,3 +121,16 @@ def test_failed_evaluations_are_penalised_not_fatal(tmp_path, record_csv):
     ev = wide.evaluate(np.array([[653.6, 1e-3], [653.6, 429.5]]))
     assert ev.failed.tolist() == [True, False]
     assert np.isinf(ev.F[0]) and np.isfinite(ev.F[1])
+
+
+def test_weighted_sum_objective_is_the_weighted_sum_of_its_terms(tmp_path, record_csv):
+    text = GOOD.replace('name = "wrms"\nweighting = "paper"',
+                        'name = "weighted_sum"\nterms = [{{ name = "time_residual", weight = 2.0 }}, '
+                        '{{ name = "log_psd", weight = 0.01 }}]').format(rec=record_csv)
+    prob = load_problem(write(tmp_path, text))
+    from tuner.problems.objectives import LogPsd, TimeResidual
+    X = np.array([[653.6, 429.5], [900.0, 300.0]])
+    sims = prob.simulate(X)
+    expected = 2.0 * TimeResidual()(sims, prob.records) + 0.01 * LogPsd()(sims, prob.records)
+    np.testing.assert_allclose(prob.evaluate(X).F, expected, rtol=1e-12)
+    assert prob.evaluate(X).F[1] > prob.evaluate(X).F[0]      # the truth (row 0) fits best

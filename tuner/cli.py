@@ -39,6 +39,8 @@ def _shared(p: argparse.ArgumentParser, solver=True):
         p.add_argument("--polish", action="store_true", help="polish the solver's result with local search")
         p.add_argument("--resume", action="store_true", help="resume an interrupted GA run from its checkpoint in --out")
         p.add_argument("--quiet", action="store_true", help="no progress display")
+        p.add_argument("--warm-start", type=Path, default=None, metavar="RESULT.json",
+                       help="start from the parameters of an earlier run's result.json (e.g. the GA's, for collocation)")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -65,6 +67,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=None, help="folder for the plots")
     p.add_argument("--seed", type=int, default=DEFAULT_SEED)
     p.add_argument("--jobs", type=int, default=2)
+    p.add_argument("--backend", choices=("auto", "serial", "joblib", "dask"), default="auto",
+                   help="where the candidate fits run (dask: one task per candidate)")
+    p.add_argument("--scheduler", default=None, help="dask.distributed scheduler address for --backend dask")
     p = sub.add_parser("simulate", help="simulate the seat on a recording's base acceleration")
     p.add_argument("recording", type=Path)
     p.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE", help="seat parameters in SI, e.g. C_1=891.8")
@@ -100,8 +105,9 @@ def _run_problem(args, kind):
                      f"seed {args.seed}, {args.jobs} worker(s)\n")
     from .parallel import make_backend
     backend = make_backend(args.jobs, args.backend, args.scheduler)
+    x0 = _warm_start(args.warm_start, problem) if args.warm_start else None
     result = solve(problem, solver, seed=args.seed, backend=backend, progress=progress, polish=args.polish,
-                   checkpoint=out / "checkpoint.pkl" if solver == "ga" else None, resume=args.resume)
+                   checkpoint=out / "checkpoint.pkl" if solver == "ga" else None, resume=args.resume, x0=x0)
     ident = None
     if kind == "identify":
         try:
@@ -119,6 +125,20 @@ def _run_problem(args, kind):
         print("identifiability: " + ident.summary)
     print("wrote " + ", ".join(str(f) for f in files.values()))
     return 0
+
+
+def _warm_start(path: Path, problem):
+    """The free parameters' values from an earlier result.json (SI), as a start point."""
+    import numpy as np
+    try:
+        params = json.loads(path.read_text())["params"]
+        return np.array([float(params[n]["value"]) for n in problem.names])
+    except FileNotFoundError:
+        raise TunerInputError("no such result file", source=str(path), where="--warm-start",
+                              fix="give the result.json an earlier `tuner optimize/identify --out DIR` wrote") from None
+    except (KeyError, ValueError, TypeError) as exc:
+        raise TunerInputError(f"has no value for free parameter {exc}", source=str(path), where="--warm-start",
+                              fix=f"use a result of a problem with the free parameters {', '.join(problem.names)}") from None
 
 
 def _simulate(args):
@@ -222,8 +242,12 @@ def _diagnose(args):
     need = ("base_acc", "seat_acc")
     train, holdout = load_recordings(args.train, require=need), load_recordings(args.holdout, require=need)
     sys.stderr.write(f"tuner diagnose: baseline {args.model}, {len(train)} train and {len(holdout)} holdout record(s)\n")
+    backend = None
+    if args.backend == "dask" or args.scheduler:
+        from .parallel import make_backend
+        backend = make_backend(args.jobs, "dask", args.scheduler)
     rep = run_diagnosis(train, holdout, model=args.model, seed=args.seed, jobs=args.jobs, effects=args.effects,
-                        progress=lambda msg: sys.stderr.write(f"  {msg}\n"))
+                        backend=backend, progress=lambda msg: sys.stderr.write(f"  {msg}\n"))
     atomic_write_text(args.json, rep.to_json())
     if args.out:
         args.out.mkdir(parents=True, exist_ok=True)

@@ -664,14 +664,15 @@ def _candidate_result(raw, base, holdout, fs, k, base_record_gaps, base_gap, flo
 
 
 def run_diagnosis(train, holdout, *, model: str = "seat", seed: int = DEFAULT_SEED, jobs: int = 1,
-                  progress=None, effects=None) -> DiagnosisReport:
+                  progress=None, effects=None, backend=None) -> DiagnosisReport:
     """Diagnose the gap between ``model`` identified on ``train`` and the ``holdout`` recordings.
 
     train, holdout: lists of ``tuner.io.Recording`` with seat_acc (and ideally travel), one sample
     rate. ``model``: a baseline of ``tuner.effects.baselines`` ("seat": 001; "seat_linear").
     ``effects``: names to try (default: every library effect that applies to the model).
     ``jobs``: candidates fitted in parallel threads (the answer does not depend on it).
-    ``progress(message: str)`` is called at each stage. Returns a ``DiagnosisReport``.
+    ``progress(message: str)`` is called at each stage. ``backend`` (from ``tuner.parallel.make_backend``,
+    e.g. dask) overrides ``jobs``: each candidate fit is one unit of work. Returns a ``DiagnosisReport``.
     """
     t_start = time.perf_counter()
     say = progress or (lambda msg: None)
@@ -693,7 +694,8 @@ def run_diagnosis(train, holdout, *, model: str = "seat", seed: int = DEFAULT_SE
                 skipped[name] = not_applicable.get(name, "not requested")
     train, holdout, fs = _check_records(train, holdout)
     k = int(round(SKIP_S * fs))
-    backend = make_backend(jobs) if jobs and jobs > 1 else SerialBackend()
+    # ``backend`` (e.g. parallel.DaskBackend): the candidate fits are its units of work.
+    backend = backend or (make_backend(jobs) if jobs and jobs > 1 else SerialBackend())
 
     # 1. the baseline, identified on train
     say(f"identifying the {model} baseline on {len(train)} train record(s)")
