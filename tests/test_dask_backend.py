@@ -56,3 +56,14 @@ def test_diagnosis_candidate_fits_on_dask_equal_local(client):
     a, b = on_dask.to_dict(), local.to_dict()
     assert a["verdict"]["effect"] == b["verdict"]["effect"] == "end_stop"
     assert [c["holdout_gap"] for c in a["candidates"]] == [c["holdout_gap"] for c in b["candidates"]]
+
+
+def test_000_damping_sweep_on_dask_equals_local(client):
+    from tuner.models import seat_on_vehicle as sov
+    from tuner.roads.iso8608 import class_mean, road_time_history
+    road = road_time_history(class_mean("D"), 32 / 3.6, 12.0, 200.0, np.random.default_rng(5))
+    system = sov.SeatOnVehicle(lead_s=4.0)
+    factors = (0.4, 1.0, 1.6, 2.2)
+    on_dask = sov.damping_sweep(system, [road], factors, backend=make_backend(backend="dask", scheduler=client))
+    local = sov.damping_sweep(system, [road], factors, backend=make_backend(1))
+    assert on_dask.max_running_wrms_m_s2 == local.max_running_wrms_m_s2
