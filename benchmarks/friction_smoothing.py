@@ -26,6 +26,7 @@ sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
 
+from tuner.io.load import load_recording  # noqa: E402
 from tuner.models import seat  # noqa: E402
 from tuner.models.reference import simulate_seat_reference  # noqa: E402
 from tuner.models.seat_simulator import MAX_STEP_S, simulate_seat  # noqa: E402
@@ -46,16 +47,10 @@ def load_base_acc(name: str):
     path = ROOT / "problems" / "data" / f"{name}.csv"
     if not path.exists():
         return None
-    with open(path) as fh:                     # '#' comment lines, then the header
-        lines = [line for _, line in zip(range(1000), fh)]
-    n_head = next(i for i, line in enumerate(lines) if not line.startswith("#"))
-    cols = [h.strip() for h in lines[n_head].split(",")]
-    arr = np.loadtxt(path, delimiter=",", skiprows=n_head + 1)
-    t, a = arr[:, cols.index("time")], arr[:, cols.index("base_acc")]
-    fs = 1.0 / np.median(np.diff(t))
-    if abs(fs - FS_HZ) > 1e-6 * FS_HZ:
-        raise SystemExit(f"{path}: expected {FS_HZ} Hz, found {fs}")
-    return a
+    rec = load_recording(path)
+    if abs(rec.fs_hz - FS_HZ) > 1e-6 * FS_HZ:
+        raise SystemExit(f"{path}: expected {FS_HZ} Hz, found {rec.fs_hz}")
+    return rec.base_acc
 
 
 def records() -> dict:

@@ -217,10 +217,10 @@ def markdown(doc, args) -> str:
                  f" | {in_paper_units(n, rp['x'][j])[0]:.4g} | {in_paper_units(n, rt['x'][j])[0]:.4g} | "
                  f"{in_paper_units(n, seat.DEFAULTS[n])[0]:.4g} | {TABLE3[n][3]:.4g} |")
     kb = lambda x: seat.series_stiffness(x[2], x[3]) / 1e3  # noqa: E731
-    L += [f"| K_b (series) | kN/m | " + " | ".join(f"{kb(r['x']):.4g}" for r in per) +
+    L += ["| K_b (series) | kN/m | " + " | ".join(f"{kb(r['x']):.4g}" for r in per) +
           f" | {kb(rp['x']):.4g} | {kb(rt['x']):.4g} | {kb([0, 0, seat.DEFAULTS['K_b1'], seat.DEFAULTS['K_b2']]):.4g} | "
           f"{seat.series_stiffness(119.4, 118.5):.4g} |", "",
-          f"Objective values: Eq. 5 per speed " + ", ".join(f"{r['f']:.2e}" for r in per) +
+          "Objective values: Eq. 5 per speed " + ", ".join(f"{r['f']:.2e}" for r in per) +
           f" (m/s²)² (paper: 1.2e-5, 8e-6, 4e-6); time-domain residual {rt['f']:.4e} (−) against "
           f"{ident['objective_at_truth']['time_residual']:.4e} at the generator's truth (the noise floor).", "",
           "Differences, honestly:",

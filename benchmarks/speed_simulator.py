@@ -29,8 +29,10 @@ import numba  # noqa: E402
 import numpy as np  # noqa: E402
 import scipy  # noqa: E402
 
+from tuner.io.load import load_recording  # noqa: E402
 from tuner.models import seat  # noqa: E402
 from tuner.models.reference import simulate_seat_reference  # noqa: E402
+from tuner.problems.definition import load_problem  # noqa: E402
 
 FS_HZ = 200.0
 DURATION_S = 40.0
@@ -40,25 +42,15 @@ REPEATS = 5
 SEED = 2024
 TARGET_SPEEDUP_AT_100 = 2000.0
 TARGET_1000_WALL_S = 0.6
-TABLE1_BOUNDS = {
-    "K_s1": (8e3, 30e3), "K_s3": (1800e3, 9950e3), "K_b1": (80e3, 150e3), "K_b2": (80e3, 150e3),
-    "C_s": (100.0, 500.0), "C_1": (300.0, 1600.0), "C_2": (100.0, 1000.0), "F_0": (2.0, 30.0),
-}
 
 
 def load_record():
     path = ROOT / "problems" / "data" / "highway_85kmh.csv"
     if path.exists():
-        with open(path) as fh:                 # '#' comment lines, then the header
-            lines = [line for _, line in zip(range(1000), fh)]
-        n_head = next(i for i, line in enumerate(lines) if not line.startswith("#"))
-        header = lines[n_head]
-        cols = [h.strip() for h in header.split(",")]
-        arr = np.loadtxt(path, delimiter=",", skiprows=n_head + 1)
-        t, a = arr[:, cols.index("time")], arr[:, cols.index("base_acc")]
-        fs = 1.0 / np.median(np.diff(t))
-        if abs(fs - FS_HZ) > 1e-6 * FS_HZ:
-            raise SystemExit(f"{path}: expected {FS_HZ} Hz, found {fs}")
+        rec = load_recording(path)
+        if abs(rec.fs_hz - FS_HZ) > 1e-6 * FS_HZ:
+            raise SystemExit(f"{path}: expected {FS_HZ} Hz, found {rec.fs_hz}")
+        a = rec.base_acc
         a = a[: int(DURATION_S * FS_HZ)]
         return a, (f"problems/data/highway_85kmh.csv base_acc (first {a.size / FS_HZ:g} s; a SYNTHETIC record, "
                    "see problems/data/README.md)")
@@ -74,8 +66,10 @@ def load_record():
 
 
 def table1_sets(n: int, rng) -> np.ndarray:
+    """Uniform inside Table 1 of 001, as the shipped problems/c1c2_identify.toml states it."""
+    table1 = load_problem(ROOT / "problems" / "c1c2_identify.toml").free
     p = np.repeat(seat.parameter_matrix(), n, axis=0)
-    for name, (lo, hi) in TABLE1_BOUNDS.items():
+    for name, lo, hi in ((q.name, q.lower, q.upper) for q in table1):
         p[:, seat.PARAMETER_NAMES.index(name)] = rng.uniform(lo, hi, n)
     return p
 

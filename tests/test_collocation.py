@@ -25,24 +25,14 @@ from tuner.solvers.collocation import (PAPER_FIT, Collocation, CollocationOption
                                        weighting_state_space)
 from tuner.solvers.result import OptimizationResult
 
-FS_HZ = 200.0
+from helpers import FS_HZ, band_noise
+
 TRUTH = {"C_1": seat.DEFAULTS["C_1"], "C_2": seat.DEFAULTS["C_2"]}
-
-
-def band_noise(duration_s: float, rms: float, seed: int, band=(0.5, 20.0)) -> np.ndarray:
-    """Band-limited Gaussian base acceleration [m/s^2] (ideal FFT band-pass), scaled to ``rms``."""
-    rng = np.random.default_rng(seed)
-    n = int(round(duration_s * FS_HZ))
-    spec = np.fft.rfft(rng.standard_normal(n))
-    f = np.fft.rfftfreq(n, 1.0 / FS_HZ)
-    spec[(f < band[0]) | (f > band[1])] = 0.0
-    a = np.fft.irfft(spec, n)
-    return a * (rms / np.sqrt(np.mean(a ** 2)))
 
 
 def synthetic_record(duration_s=8.0, rms=1.5, seed=1) -> Recording:
     """'Measured' seat response at the Table 3 defaults, simulated by the exact model."""
-    q = band_noise(duration_s, rms, seed)
+    q = band_noise(duration_s, rms, seed, band=(0.5, 20.0))
     r = simulate_seat(seat.parameter_matrix(), q, FS_HZ, outputs=("seat_acc", "travel"))
     return Recording.from_base_acc(q, FS_HZ, seat_acc=r["seat_acc"][0], travel=r["travel"][0],
                                    source=f"synthetic{seed}")

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from tuner import synthetic
-from tuner.effects import (BASELINES, EFFECT_NAMES, EFFECTS, NONE, candidates_for, get_baseline, get_effect)
+from tuner.effects import (BASELINES, EFFECT_NAMES, NONE, candidates_for, get_baseline, get_effect)
 from tuner.effects.baselines import NAMES, coefficients, from_seat_parameters, seat_defaults
 from tuner.effects.kernel import simulate_effect
 from tuner.effects.problem import EffectProblem

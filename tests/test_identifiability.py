@@ -20,20 +20,11 @@ from tuner.models.seat_simulator import simulate_seat
 from tuner.problems.objectives import RmsMatch
 from tuner.problems.problem import FreeParameter, Problem
 
-FS_HZ = 200.0
+from helpers import FS_HZ, band_noise
+
 EQ6 = ("K_s1", "K_s3", "K_b1", "K_b2", "C_s", "C_1", "C_2", "F_0")
 # Known parameters: Table 3 of 001 with unequal bushings, so that K_b2/K_b1 = 1.4 is not ~1.
 TRUTH = dict(seat.DEFAULTS, K_b1=100e3, K_b2=140e3)
-
-
-def band_noise(duration_s, rms, seed, band):
-    rng = np.random.default_rng(seed)
-    n = int(round(duration_s * FS_HZ))
-    spec = np.fft.rfft(rng.standard_normal(n))
-    f = np.fft.rfftfreq(n, 1.0 / FS_HZ)
-    spec[(f < band[0]) | (f > band[1])] = 0.0
-    a = np.fft.irfft(spec, n)
-    return a * (rms / np.sqrt(np.mean(a ** 2)))
 
 
 def synthetic_records(truth, noise=0.02, seed=0, duration_s=20.0):

@@ -5,7 +5,6 @@ import numpy as np
 import pytest
 
 from tuner.errors import ProblemDefinitionError
-from tuner.io.recording import Recording
 from tuner.models import seat
 from tuner.models.seat_simulator import simulate_seat
 from tuner.problems.definition import load_problem

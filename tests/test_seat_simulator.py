@@ -9,7 +9,6 @@ from __future__ import annotations
 import itertools
 import math
 from functools import lru_cache
-from pathlib import Path
 
 import numba
 import numpy as np
@@ -20,68 +19,26 @@ from tuner.models.reference import simulate_seat_reference
 from tuner.models.seat_kernel import integrate_batch
 from tuner.models.seat_simulator import MAX_STEP_S, simulate_seat
 
-FS_HZ = 200.0
-DATA = Path(__file__).resolve().parents[1] / "problems" / "data"
-ALL_OUTPUTS = tuple(seat.OUTPUTS)
+from helpers import FS_HZ, band_noise, bundled_base_acc, table1_bounds, table1_sets
 
-# Table 1 of 001 (lower, upper) in SI units; K_s3 is printed in kN/m^3 there. m fixed at 65 kg.
-TABLE1_BOUNDS = {
-    "K_s1": (8e3, 30e3), "K_s3": (1800e3, 9950e3), "K_b1": (80e3, 150e3), "K_b2": (80e3, 150e3),
-    "C_s": (100.0, 500.0), "C_1": (300.0, 1600.0), "C_2": (100.0, 1000.0), "F_0": (2.0, 30.0),
-}
+ALL_OUTPUTS = tuple(seat.OUTPUTS)
 
 
 def col(name: str) -> int:
     return seat.PARAMETER_NAMES.index(name)
 
 
-def table1_sets(n: int, seed: int) -> np.ndarray:
-    rng = np.random.default_rng(seed)
-    p = np.repeat(seat.parameter_matrix(), n, axis=0)
-    for name, (lo, hi) in TABLE1_BOUNDS.items():
-        p[:, col(name)] = rng.uniform(lo, hi, n)
-    return p
-
-
 def table1_corners() -> np.ndarray:
-    p = np.repeat(seat.parameter_matrix(), 2 ** len(TABLE1_BOUNDS), axis=0)
-    for i, corner in enumerate(itertools.product(*TABLE1_BOUNDS.values())):
-        for name, value in zip(TABLE1_BOUNDS, corner):
+    p = np.repeat(seat.parameter_matrix(), 2 ** len(table1_bounds()), axis=0)
+    for i, corner in enumerate(itertools.product(*table1_bounds().values())):
+        for name, value in zip(table1_bounds(), corner):
             p[i, col(name)] = value
     return p
 
 
-def band_noise(duration_s: float, rms: float, seed: int, band=(0.5, 30.0)) -> np.ndarray:
-    """Band-limited Gaussian noise [m/s^2] (ideal FFT band-pass), scaled to ``rms``."""
-    rng = np.random.default_rng(seed)
-    n = int(round(duration_s * FS_HZ))
-    spec = np.fft.rfft(rng.standard_normal(n))
-    f = np.fft.rfftfreq(n, 1.0 / FS_HZ)
-    spec[(f < band[0]) | (f > band[1])] = 0.0
-    a = np.fft.irfft(spec, n)
-    return a * (rms / np.sqrt(np.mean(a ** 2)))
-
-
-def load_base_acc(name: str, duration_s: float):
-    """First ``duration_s`` of a bundled record's base_acc (time,base_acc,seat_acc,travel), or None."""
-    path = DATA / f"{name}.csv"
-    if not path.exists():
-        return None
-    with open(path) as fh:                     # '#' comment lines, then the header
-        lines = [line for _, line in zip(range(1000), fh)]
-        n_head = next(i for i, line in enumerate(lines) if not line.startswith("#"))
-        header = lines[n_head]
-    cols = [h.strip() for h in header.split(",")]
-    arr = np.loadtxt(path, delimiter=",", skiprows=n_head + 1)
-    t, a = arr[:, cols.index("time")], arr[:, cols.index("base_acc")]
-    fs = 1.0 / np.median(np.diff(t))
-    assert abs(fs - FS_HZ) < 1e-6 * FS_HZ, f"{path}: expected {FS_HZ} Hz, found {fs}"
-    return a[: int(round(duration_s * FS_HZ))]
-
-
 @lru_cache(maxsize=None)
 def accuracy_records() -> dict:
-    recs = {name: load_base_acc(name, 10.0) for name in ("highway_85kmh", "gravel_60kmh")}
+    recs = {name: bundled_base_acc(name, 10.0) for name in ("highway_85kmh", "gravel_60kmh")}
     recs = {k: v for k, v in recs.items() if v is not None}
     return recs or {"noise_1ms2": band_noise(10.0, 1.0, seed=7)}
 

@@ -17,23 +17,12 @@ from tuner.analysis.sensitivity import (EQ6_NAMES, PAPER_CONDITIONS, PAPER_RANKI
 from tuner.io.recording import Recording
 from tuner.models import seat
 from tuner.models.seat_simulator import simulate_seat
-from tuner.signals.paper import paper_w, paper_wrms
+from tuner.signals.paper import paper_wrms
 
-FS_HZ = 200.0
-# The package re-exports the function ``sensitivity``, which shadows the module's name as an
-# attribute of tuner.analysis; fetch the module itself to patch it.
+from helpers import FS_HZ, band_noise
+
+# The module (not the function of the same name) is patched in a test below.
 sens_mod = importlib.import_module("tuner.analysis.sensitivity")
-
-
-def band_noise(duration_s, rms, seed, band=(0.5, 30.0)):
-    """Band-limited Gaussian noise [m/s^2] (ideal FFT band-pass), periodic over its length."""
-    rng = np.random.default_rng(seed)
-    n = int(round(duration_s * FS_HZ))
-    spec = np.fft.rfft(rng.standard_normal(n))
-    f = np.fft.rfftfreq(n, 1.0 / FS_HZ)
-    spec[(f < band[0]) | (f > band[1])] = 0.0
-    a = np.fft.irfft(spec, n)
-    return a * (rms / np.sqrt(np.mean(a ** 2)))
 
 
 def record(name, duration_s, rms, seed, band=(0.5, 30.0)):

@@ -1,0 +1,52 @@
+"""Shared test inputs: band-limited base accelerations, Table 1 parameter sets, bundled records."""
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from tuner.models import seat
+
+FS_HZ = 200.0                       # the paper's sampling rate
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT / "problems" / "data"
+
+
+def band_noise(duration_s: float, rms: float, seed: int, band=(0.5, 30.0), fs_hz: float = FS_HZ) -> np.ndarray:
+    """Band-limited Gaussian noise [m/s^2] (ideal FFT band-pass, periodic over its length), scaled to ``rms``."""
+    rng = np.random.default_rng(seed)
+    n = int(round(duration_s * fs_hz))
+    spec = np.fft.rfft(rng.standard_normal(n))
+    f = np.fft.rfftfreq(n, 1.0 / fs_hz)
+    spec[(f < band[0]) | (f > band[1])] = 0.0
+    a = np.fft.irfft(spec, n)
+    return a * (rms / np.sqrt(np.mean(a ** 2)))
+
+
+@lru_cache(maxsize=None)
+def table1_bounds() -> dict:
+    """Table 1 of 001 as (lower, upper) in SI, read from the shipped problems/c1c2_identify.toml."""
+    from tuner.problems.definition import load_problem
+    prob = load_problem(ROOT / "problems" / "c1c2_identify.toml")
+    return {p.name: (p.lower, p.upper) for p in prob.free}
+
+
+def table1_sets(n: int, seed: int) -> np.ndarray:
+    """``n`` parameter sets (N, 9), uniform inside Table 1's bounds, m = 65 kg."""
+    rng = np.random.default_rng(seed)
+    p = np.repeat(seat.parameter_matrix(), n, axis=0)
+    for name, (lo, hi) in table1_bounds().items():
+        p[:, seat.PARAMETER_NAMES.index(name)] = rng.uniform(lo, hi, n)
+    return p
+
+
+def bundled_base_acc(name: str, duration_s: float):
+    """First ``duration_s`` of a bundled record's base_acc [m/s^2] (200 Hz), or None if it is absent."""
+    from tuner.io.load import load_recording
+    path = DATA / f"{name}.csv"
+    if not path.exists():
+        return None
+    rec = load_recording(path)
+    assert abs(rec.fs_hz - FS_HZ) < 1e-6 * FS_HZ, f"{path}: expected {FS_HZ} Hz, found {rec.fs_hz}"
+    return rec.base_acc[: int(round(duration_s * FS_HZ))]
