@@ -111,7 +111,8 @@ def _parser() -> argparse.ArgumentParser:
     _map_flag(p)
     _force_flag(p)
     p = sub.add_parser("diagnose", help="diagnose the sim-to-real gap: where, which unmodelled effect, how far it shrinks")
-    p.add_argument("--model", choices=("seat", "seat_linear"), default="seat", help="baseline model (default seat, 001)")
+    p.add_argument("--model", choices=("seat", "seat_linear", "air_seat"), default="seat",
+                   help="baseline model (default seat, 001; air_seat: 002's air seat of the bundled seat file)")
     p.add_argument("--train", type=Path, nargs="+", required=True, help="recordings to identify on")
     p.add_argument("--holdout", type=Path, nargs="+", required=True, help="recordings to judge the gap on")
     p.add_argument("--effects", nargs="+", default=None,

@@ -21,4 +21,5 @@ def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, asymmetry)
 
 
 EFFECT = Effect(NAME, "different damping in rebound and compression", PARAMETERS, (), "force", hook, __name__,
-                redundant_in={"seat": "C_1, C_2"}, regime_hint="the sign of the relative velocity")
+                redundant_in={"seat": "C_1, C_2", "air_seat": "the damper table's two sides"},
+                requires=("C_s",), regime_hint="the sign of the relative velocity")

@@ -146,6 +146,8 @@ class Effect(HasParameters):
         """(True, "") if the effect is a candidate for ``baseline``, else (False, why)."""
         if baseline.name in self.redundant_in:
             return False, f"already in the {baseline.name} baseline ({self.redundant_in[baseline.name]})"
+        if self.stage not in baseline.stages:
+            return False, f"acts at the {self.stage!r} stage, which the {baseline.name} baseline's equations do not have"
         missing = [r for r in self.requires if r not in baseline.features]
         if missing:
             return False, f"acts on {', '.join(missing)}, which the {baseline.name} baseline does not have"

@@ -11,14 +11,22 @@ data (``tuner.models.seat``), so the diagnosis identifies K_b, not K_b1 and K_b2
 - ``seat_linear``: the simpler baseline the four "simpler-baseline" effects are for: a linear
   spring K_s1 and a viscous damper C_s, no cubic term, no friction, no damper chain (K_b = 0 makes
   the chain carry no force; its state then just follows the travel).
+- ``air_seat``: paper 002's air-spring scissor seat (``tuner.models.air_seat``) of a seat file
+  (default the bundled one; ``air_seat_baseline(setup)`` for another). Its own parameters
+  (``air_seat.PARAMETER_NAMES``); free what 002 tuned or estimated, as in
+  problems/air_seat_identify.toml (spring charge, internal damping, damper level, cushion), the rest
+  fixed at the seat file's values. Effects act on it as generalised forces on the travel
+  (``tuner.effects.compose_air_seat``), so only ``force``-stage effects that read nothing of 001's
+  coefficients are candidates.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..models import seat as seat_model
+from .base import STAGES
 
 NAMES = ("m", "K_s1", "K_s3", "K_b", "C_s", "C_1", "C_2", "F_0")
 UNITS = {"m": "kg", "K_s1": "N/m", "K_s3": "N/m^3", "K_b": "N/m", "C_s": "N s/m", "C_1": "N s/m",
@@ -32,37 +40,57 @@ class BaselineParameter:
     lower: float
     upper: float
     initial: float
+    unit: str = ""               # "" -> UNITS[name] (the 001 kernel parameters)
 
-    @property
-    def unit(self) -> str:
-        return UNITS[self.name]
+    def __post_init__(self):
+        if not self.unit:
+            object.__setattr__(self, "unit", UNITS[self.name])
 
 
 @dataclass(frozen=True)
 class Baseline:
+    """A model the effects are added to. ``names``/``units``: all its parameters (the rows ``full``
+    builds); ``stages``: the effect stages its equations have (``tuner.effects.base``); ``setup``: what
+    a seat file fixes (air seat only)."""
     name: str
     description: str
     free: tuple                  # BaselineParameter, ...
     fixed: dict                  # name -> SI value
     features: tuple = ()         # e.g. ("damper_chain",)
+    names: tuple = NAMES
+    units: dict = field(default_factory=lambda: dict(UNITS))
+    log_scaled: tuple = LOG_SCALED
+    stages: tuple = STAGES
+    setup: object = None
 
     @property
     def free_names(self) -> tuple:
         return tuple(p.name for p in self.free)
 
     def full(self, free_values) -> np.ndarray:
-        """(N, n_free) -> (N, 8) in NAMES order."""
+        """(N, n_free) -> (N, len(names)) in ``names`` order."""
         X = np.atleast_2d(np.asarray(free_values, dtype=float))
-        out = np.empty((X.shape[0], len(NAMES)))
-        for j, name in enumerate(NAMES):
+        out = np.empty((X.shape[0], len(self.names)))
+        for j, name in enumerate(self.names):
             if name in self.fixed:
                 out[:, j] = self.fixed[name]
         for j, name in enumerate(self.free_names):
-            out[:, NAMES.index(name)] = X[:, j]
+            out[:, self.names.index(name)] = X[:, j]
         return out
 
     def as_dict(self, full_row) -> dict:
-        return {n: float(v) for n, v in zip(NAMES, full_row)}
+        return {n: float(v) for n, v in zip(self.names, full_row)}
+
+    def simulate(self, effects, full, effect_params, base_acc, fs_hz, outputs=("seat_acc", "travel"),
+                 threads=None):
+        """The baseline rows ``full`` (N, len(names)) with ``effects`` acting together (parameters one
+        (N, n) array or None per effect) over ``base_acc`` [m/s^2]: a ``tuner.simulation.Response``."""
+        if self.setup is not None:
+            from .compose_air_seat import simulate_air_seat_effects
+            return simulate_air_seat_effects(self.setup, effects, full, effect_params, base_acc, fs_hz,
+                                             outputs=outputs, threads=threads)
+        from .kernel import simulate_effects
+        return simulate_effects(effects, full, effect_params, base_acc, fs_hz, outputs=outputs, threads=threads)
 
 
 _SEAT_K_B = seat_model.series_stiffness(seat_model.DEFAULTS["K_b1"], seat_model.DEFAULTS["K_b2"])
@@ -77,20 +105,46 @@ BASELINES: dict[str, Baseline] = {
               BaselineParameter("C_1", 300.0, 1600.0, 600.0),
               BaselineParameter("C_2", 100.0, 1000.0, 200.0),
               BaselineParameter("F_0", 2.0, 30.0, 10.0)),
-        fixed={"m": 65.0}, features=("damper_chain", "cubic_spring", "friction", "asymmetric_damper")),
+        fixed={"m": 65.0}, features=("damper_chain", "cubic_spring", "friction", "asymmetric_damper", "C_s")),
     "seat_linear": Baseline(
         "seat_linear", "linear spring K_s1 and viscous damper C_s (a simpler baseline than 001's)",
         free=(BaselineParameter("K_s1", 8e3, 60e3, 20e3),
               BaselineParameter("C_s", 100.0, 2000.0, 500.0)),
-        fixed={"m": 65.0, "K_s3": 0.0, "K_b": 0.0, "C_1": 1.0, "C_2": 1.0, "F_0": 0.0}),
+        fixed={"m": 65.0, "K_s3": 0.0, "K_b": 0.0, "C_1": 1.0, "C_2": 1.0, "F_0": 0.0}, features=("C_s",)),
 }
+BASELINE_NAMES = tuple(BASELINES) + ("air_seat",)
+
+# The air seat's free parameters and ranges: problems/air_seat_identify.toml (k_cushion in N/m here).
+_AIR_SEAT_FREE = (("spring_scale", 0.9, 1.15), ("air_damping_fraction", 0.02, 0.3), ("damper_scale", 0.3, 3.0),
+                  ("k_cushion", 3e4, 2e5), ("c_cushion", 100.0, 2000.0))
+_AIR_SEAT: dict = {}
+
+
+def air_seat_baseline(setup=None) -> Baseline:
+    """The ``air_seat`` baseline of ``setup`` (a ``tuner.models.air_seat.AirSeatSetup``; default the
+    bundled seat file): free as in problems/air_seat_identify.toml, started at the file's values."""
+    from ..models import air_seat
+    setup = setup or air_seat.default_setup()
+    key = id(setup)
+    if key not in _AIR_SEAT:
+        row = dict(zip(air_seat.PARAMETER_NAMES, setup.parameter_matrix()[0]))
+        units = {p.name: p.unit for p in air_seat.AIR_SEAT_PARAMETERS}
+        free = tuple(BaselineParameter(n, lo, hi, min(max(row[n], lo), hi), units[n]) for n, lo, hi in _AIR_SEAT_FREE)
+        _AIR_SEAT[key] = (setup, Baseline(
+            "air_seat", f"paper 002 air-spring scissor seat ({setup.source})", free=free,
+            fixed={n: float(v) for n, v in row.items() if n not in {p.name for p in free}},
+            features=("air_spring", "pivot_friction", "asymmetric_damper", "end_stops", "cushion"),
+            names=air_seat.PARAMETER_NAMES, units=units, log_scaled=(), stages=("none", "force"), setup=setup))
+    return _AIR_SEAT[key][1]
 
 
 def get_baseline(name: str) -> Baseline:
+    if name == "air_seat":
+        return air_seat_baseline()
     try:
         return BASELINES[name]
     except KeyError:
-        raise ValueError(f"unknown baseline model {name!r}; choose from {', '.join(BASELINES)}") from None
+        raise ValueError(f"unknown baseline model {name!r}; choose from {', '.join(BASELINE_NAMES)}") from None
 
 
 def coefficients(full) -> np.ndarray:

@@ -34,4 +34,4 @@ def fastest_rate(coef, eff, fscale):
 
 
 EFFECT = Effect(NAME, "damper mounted through a compliant bushing", PARAMETERS, ("mount_defl_m",), "force", hook, __name__,
-                fastest_rate, redundant_in={"seat": "K_b"}, regime_hint="above the mount corner frequency")
+                fastest_rate, redundant_in={"seat": "K_b"}, requires=("C_s",), regime_hint="above the mount corner frequency")

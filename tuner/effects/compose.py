@@ -82,7 +82,6 @@ def _terms_source(effects) -> str:
               "    fscale = constants[0]"]
     ret = ", ".join([derivs[s] for s in states] + ["a_pan", "travel", "rate"])
     n = len(states)
-    getd = "".join(f"t[{k}], " for k in range(n))
     return "\n".join(imports) + f'''
 
 
@@ -90,17 +89,24 @@ def _terms_source(effects) -> str:
 def _terms(states, inputs, coef, constants):
 {chr(10).join(unpack + lines)}
     return {ret}
+''' + entry_points("_terms", n)
 
+
+def entry_points(terms: str, n: int) -> str:
+    """Source of the model's ``composed_rhs`` (the first ``n`` of ``terms``' results: the state
+    derivatives) and ``composed_outputs`` (the three after them: ``OUTPUTS``)."""
+    getd = "".join(f"t[{k}], " for k in range(n))
+    return f'''
 
 @nb.njit(inline="always")
 def composed_rhs(states, inputs, coef, constants):
-    t = _terms(states, inputs, coef, constants)
+    t = {terms}(states, inputs, coef, constants)
     return ({getd})
 
 
 @nb.njit(inline="always")
 def composed_outputs(states, inputs, coef, constants):
-    t = _terms(states, inputs, coef, constants)
+    t = {terms}(states, inputs, coef, constants)
     return t[{n}], t[{n + 1}], t[{n + 2}]
 '''
 

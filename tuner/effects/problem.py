@@ -31,7 +31,7 @@ from ..solvers.base import Run
 from ..solvers.least_squares import BatchedLeastSquares
 from ..solvers.result import OptimizationResult
 from .base import Effect
-from .baselines import LOG_SCALED, NAMES, Baseline
+from .baselines import Baseline
 from .sets import simulate_candidate
 
 FAILED_RESIDUAL = 10.0      # objective given to sets that cannot be integrated (the mean scores 1)
@@ -69,7 +69,7 @@ class EffectProblem(ParameterSpace):
     # ----- coordinates -----------------------------------------------------------------------
     @property
     def coordinates(self) -> tuple:
-        coords = [Coordinate(p.name, p.unit, p.lower, p.upper, p.initial, p.name in LOG_SCALED)
+        coords = [Coordinate(p.name, p.unit, p.lower, p.upper, p.initial, p.name in self.baseline.log_scaled)
                   for p in self.baseline.free if p.name not in self.fixed_baseline]
         coords += [Coordinate(p.name, p.unit, p.lower, p.upper, p.default, p.log) for p in self.effect.parameters]
         return tuple(coords)
@@ -98,7 +98,7 @@ class EffectProblem(ParameterSpace):
         return np.array([float(c.to_search(v)) for c, v in zip(self.coordinates, vals)])
 
     def to_si(self, X) -> tuple[np.ndarray, np.ndarray]:
-        """(N, n_free) search coordinates -> ((N, 8) baseline in baselines.NAMES order, (N, n_effect))."""
+        """(N, n_free) search coordinates -> ((N, n) baseline in ``baseline.names`` order, (N, n_effect))."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
         coords = self.coordinates
         si = np.column_stack([c.to_si(X[:, j]) for j, c in enumerate(coords)]) if coords else np.zeros((len(X), 0))
@@ -106,17 +106,18 @@ class EffectProblem(ParameterSpace):
         names = [c.name for c in coords[:nb]]
         free_base = si[:, :nb]
         full = self.baseline.full(np.zeros((len(X), len(self.baseline.free))))
-        for j, name in enumerate(NAMES):
+        all_names = self.baseline.names
+        for j, name in enumerate(all_names):
             if name in self.fixed_baseline:
                 full[:, j] = self.fixed_baseline[name]
         for j, name in enumerate(names):
-            full[:, NAMES.index(name)] = free_base[:, j]
+            full[:, all_names.index(name)] = free_base[:, j]
         return full, si[:, nb:]
 
     def as_dicts(self, x) -> tuple[dict, dict]:
-        """({baseline name: SI} for all 8 baseline parameters, {effect name: SI}) of one point."""
+        """({baseline name: SI} for all the baseline's parameters, {effect name: SI}) of one point."""
         full, eff = self.to_si(x)
-        return (dict(zip(NAMES, map(float, full[0]))), dict(zip(self.effect.names, map(float, eff[0]))))
+        return (dict(zip(self.baseline.names, map(float, full[0]))), dict(zip(self.effect.names, map(float, eff[0]))))
 
     # ----- simulation -------------------------------------------------------------------------
     def simulate(self, X, records=None, outputs=("seat_acc",), backend=None) -> list:
@@ -132,7 +133,7 @@ class EffectProblem(ParameterSpace):
             i, s = task
             rec = records[i]
             return i, s, simulate_candidate(self.effect, full[s], eff[s], rec.base_acc, rec.fs_hz, outputs=outputs,
-                                            threads=threads)
+                                            threads=threads, baseline=self.baseline)
 
         parts = backend.map(run, tasks)
         sims = [{o: np.empty((len(full), rec.base_acc.size)) for o in outputs} | {"_unstable": np.zeros(len(full), bool)}

@@ -16,7 +16,6 @@ import numpy as np
 from .base import Effect, HasParameters
 from .compose import canonical
 from .faults import Fault
-from .kernel import simulate_effect, simulate_effects
 
 
 @dataclass(frozen=True)
@@ -74,15 +73,20 @@ def compatible(members, extra) -> bool:
     return True
 
 
-def simulate_candidate(candidate, full, eff, base_acc, fs_hz, outputs=("seat_acc",), threads=1):
-    """Simulate rows (``full`` (N, 8) baseline SI, ``eff`` (N, n_params) SI) of an ``Effect`` or an
-    ``EffectSet`` over one record's ``base_acc``. Returns ``(outputs dict name -> (N, T), unstable (N,))``.
+def simulate_candidate(candidate, full, eff, base_acc, fs_hz, outputs=("seat_acc",), threads=1, baseline=None):
+    """Simulate rows (``full`` (N, n) baseline SI in ``baseline.names`` order, ``eff`` (N, n_params) SI)
+    of an ``Effect`` or an ``EffectSet`` on ``baseline`` (a ``tuner.effects.baselines.Baseline``; None:
+    the 001 seat's kernel, for "seat" and "seat_linear") over one record's ``base_acc``. Returns
+    ``(outputs dict name -> (N, T), unstable (N,))``.
 
     A set's base-input faults make the input differ per row: rows are grouped by their fault
     parameters (a Jacobian varies them in two rows only) and each group is one batched call.
     """
+    if baseline is None:
+        from .baselines import get_baseline
+        baseline = get_baseline("seat")
     if not isinstance(candidate, EffectSet):
-        r = simulate_effect(candidate, full, eff, base_acc, fs_hz, outputs=outputs, threads=threads)
+        r = baseline.simulate((candidate,), full, (eff,), base_acc, fs_hz, outputs=outputs, threads=threads)
         return {o: r.outputs[o] for o in outputs}, r.unstable
     parts = candidate.split(eff)
     physical = [(m, p) for m, p in parts if isinstance(m, Effect)]
@@ -101,8 +105,8 @@ def simulate_candidate(candidate, full, eff, base_acc, fs_hz, outputs=("seat_acc
         for m, _ in inputs:
             base = m.apply(base, fs_hz, row[col:col + m.n_params])
             col += m.n_params
-        r = simulate_effects([m for m, _ in physical], full[sel], [p[sel] for _, p in physical], base, fs_hz,
-                             outputs=need, threads=threads)
+        r = baseline.simulate([m for m, _ in physical], full[sel], [p[sel] for _, p in physical], base, fs_hz,
+                              outputs=need, threads=threads)
         for o in need:
             out[o][sel] = r.outputs[o]
         unstable[sel] = r.unstable

@@ -169,8 +169,10 @@ def load_setup(path=None) -> AirSeatSetup:
 
 # ---------------------------------------------------------------- the equations (numba, written once)
 @nb.njit(inline="always")
-def air_seat_terms(states, inputs, coef, constants, sx0, sinv, sf, sdf, dx0, dinv, df_, ddf):
-    """(dx, dv, du, dw, seat_acc, frame_acc, spring_force, damper_force) of the equations above."""
+def air_seat_terms(states, inputs, coef, constants, sx0, sinv, sf, sdf, dx0, dinv, df_, ddf, extra_force):
+    """(dx, dv, du, dw, seat_acc, frame_acc, spring_force, damper_force) of the equations above, with
+    ``extra_force`` [N] a further generalised force resisting the travel (0 for the seat alone; the
+    diagnosis's effects, ``tuner.effects.compose_air_seat``)."""
     x, v, u, w = states
     acc_b = inputs[0]
     h0, m_f, m_arms, inv_m_p, a_spring, c_air, b_damper, k_c, c_c, piv_s, piv_d, roller, k_stop, load = coef
@@ -197,7 +199,7 @@ def air_seat_terms(states, inputs, coef, constants, sx0, sinv, sf, sdf, dx0, din
     ic2_ = inv_c * inv_c
     mass = m_f + m_arms * ic2_ * (1.0 / 3.0)
     half_dm = m_arms * tan * ic2_ * inv_c * inv_L * (1.0 / 3.0)       # (1/2) dM/dh = m_arms s / (3 L c^4)
-    q = (q_spring - f_damper * r_d - friction + stop + f_cushion - load
+    q = (q_spring - f_damper * r_d - friction - extra_force + stop + f_cushion - load
          - (m_f + 0.5 * m_arms) * acc_b - half_dm * v * v)
     h_dd = q / mass
     frame_acc = acc_b + h_dd
@@ -219,14 +221,19 @@ DDF = {ddf}
 
 
 @nb.njit(inline="always")
+def terms_with_force(states, inputs, coef, constants, extra_force):
+    return _terms(states, inputs, coef, constants, SX0, SINV, SF, SDF, DX0, DINV, DF, DDF, extra_force)
+
+
+@nb.njit(inline="always")
 def rhs(states, inputs, coef, constants):
-    r = _terms(states, inputs, coef, constants, SX0, SINV, SF, SDF, DX0, DINV, DF, DDF)
+    r = terms_with_force(states, inputs, coef, constants, 0.0)
     return r[0], r[1], r[2], r[3]
 
 
 @nb.njit(inline="always")
 def outputs(states, inputs, coef, constants):
-    r = _terms(states, inputs, coef, constants, SX0, SINV, SF, SDF, DX0, DINV, DF, DDF)
+    r = terms_with_force(states, inputs, coef, constants, 0.0)
     return r[4], r[5], states[0], states[1], states[2], r[6], r[7]
 '''
 

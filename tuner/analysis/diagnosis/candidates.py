@@ -6,7 +6,6 @@ import time
 
 import numpy as np
 
-from ...effects.baselines import UNITS as BASELINE_UNITS
 from ...effects.problem import EffectProblem, fit
 from .options import DiagnosisOptions
 from .report import CandidateResult
@@ -58,7 +57,7 @@ def score_candidate(raw, base, holdout, fs, k, base_record_gaps, base_gap, floor
     return CandidateResult(
         effect=effect.name, description=effect.description,
         params={p.name: {"value": best.effect[p.name], "unit": p.unit} for p in effect.parameters},
-        baseline_params={n: {"value": best.baseline[n], "unit": BASELINE_UNITS[n]} for n in base.free_names},
+        baseline_params={n: {"value": best.baseline[n], "unit": base.units[n]} for n in base.free_names},
         n_params=effect.n_params, train_gap=float(best.f), holdout_gap=g,
         shrink_pct=100.0 * (1.0 - g / base_gap), excess_shrink_pct=100.0 * excess_shrink,
         per_record=per_record, qualifies=bool(excess_shrink >= opt.min_excess_shrink),

@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from ...effects import NONE
-from ...effects.kernel import simulate_effect
+from ...effects.sets import simulate_candidate
 from ...signals.spectra import welch_psd
 from .options import DiagnosisOptions
 from .signals import band_table, noise_density, seat_noise_density, segment_s
@@ -30,10 +30,10 @@ def noisy_base(rec, fs, k, bands, rng, opt: DiagnosisOptions) -> np.ndarray:
     return rec.base_acc + math.sqrt(n_base * fs / 2.0) * rng.standard_normal(rec.base_acc.size)
 
 
-def noise_floors(holdout, base_sim, raws, full, eff, fs, k, rng, opt: DiagnosisOptions):
+def noise_floors(holdout, base_sim, raws, full, eff, fs, k, rng, opt: DiagnosisOptions, baseline=None):
     """Per holdout record: the noise floor [-], the noise PSD as a function of frequency
     [(m/s^2)^2/Hz] (for the 'where' table and plots) and the seat noise density [(m/s^2)^2/Hz].
-    ``full``, ``eff``: the fitted baseline in SI (``EffectProblem.to_si``); ``raws``: candidate fits."""
+    ``full``, ``eff``: the fitted ``baseline`` in SI (``EffectProblem.to_si``); ``raws``: candidate fits."""
     bands = band_table(fs, opt)
     floors, noise_psd, seat_noise = [], [], []
     for i, (rec, a) in enumerate(zip(holdout, base_sim)):
@@ -42,7 +42,7 @@ def noise_floors(holdout, base_sim, raws, full, eff, fs, k, rng, opt: DiagnosisO
                      + [seat_noise_density(r["sims"][i], rec, fs, k, bands, opt) for r in raws
                         if np.all(np.isfinite(r["sims"][i]))])
         noisy = noisy_base(rec, fs, k, bands, rng, opt)
-        pert = simulate_effect(NONE, full, eff, noisy, fs, outputs=("seat_acc",), threads=1)["seat_acc"][0]
+        pert = simulate_candidate(NONE, full, eff, noisy, fs, outputs=("seat_acc",), baseline=baseline)[0]["seat_acc"][0]
         prop = pert[k:] - a[k:]
         f, p_prop = welch_psd(prop, fs, segment_s=seg)
         meas = rec.seat_acc[k:]

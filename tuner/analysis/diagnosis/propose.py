@@ -141,17 +141,18 @@ def inputs(fs_hz, opt: DiagnosisOptions, rng):
 
 
 def propose_test(model_a, model_b, fs_hz, seat_noise_density, opt: DiagnosisOptions, rng,
-                 max_travel_m: float = math.inf) -> ProposedTest:
+                 max_travel_m: float = math.inf, baseline=None) -> ProposedTest:
     """None when no input keeps both models within the records' travel. ``model_a``, ``model_b``: (name, candidate, full (1, 8) SI, eff (1, n) SI) of two fitted
     candidates; ``seat_noise_density`` [(m/s^2)^2/Hz]; ``max_travel_m``: the largest |travel| the
-    records hold. The input of ``inputs`` that separates them most within that travel."""
+    records hold; ``baseline``: the candidates' baseline (None: the 001 seat's kernel). The input of
+    ``inputs`` that separates them most within that travel."""
     noise_rms = math.sqrt(seat_noise_density * fs_hz / 2.0)
     k = int(round(opt.skip_s * fs_hz))
     grid, best = [], None
     for params, kind, text, x in inputs(fs_hz, opt, rng):
         preds, travel = [], 0.0
         for _, cand, full, eff in (model_a, model_b):
-            out, unstable = simulate_candidate(cand, full, eff, x, fs_hz, outputs=("seat_acc", "travel"))
+            out, unstable = simulate_candidate(cand, full, eff, x, fs_hz, outputs=("seat_acc", "travel"), baseline=baseline)
             preds.append(np.full(x.size, np.nan) if unstable[0] else out["seat_acc"][0])
             travel = max(travel, float(np.max(np.abs(out["travel"][0]))) if not unstable[0] else math.inf)
         d = float(np.sqrt(np.mean((preds[0][k:] - preds[1][k:]) ** 2)))

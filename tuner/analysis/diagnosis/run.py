@@ -10,8 +10,8 @@ import numpy as np
 from ...effects import EFFECT_NAMES, NONE, candidates_for, get_baseline
 from ...effects.faults import FAULT_NAMES, FAULTS
 from ...effects.sets import EffectSet, added_member
-from ...effects.baselines import NAMES as BASELINE_NAMES
-from ...effects.baselines import UNITS as BASELINE_UNITS
+from ...effects.baselines import BASELINE_NAMES, Baseline
+from ...effects.baselines import NAMES as SEAT_KERNEL_NAMES
 from ...effects.problem import EffectProblem, fit
 from ...errors import TunerInputError
 from ...parallel import SerialBackend, make_backend
@@ -79,7 +79,8 @@ def run_diagnosis(train, holdout, *, model: str = "seat", seed: int = DEFAULT_SE
     """Diagnose the gap between ``model`` identified on ``train`` and the ``holdout`` recordings.
 
     train, holdout: lists of ``tuner.io.Recording`` with seat_acc (and ideally travel), one sample
-    rate. ``model``: a baseline of ``tuner.effects.baselines`` ("seat": 001; "seat_linear").
+    rate. ``model``: a baseline of ``tuner.effects.baselines`` ("seat": 001; "seat_linear"; "air_seat":
+    002's air seat of the bundled seat file), or a ``Baseline`` (e.g. ``air_seat_baseline(setup)``).
     ``effects``: names to try (default: every library effect that applies to the model).
     ``jobs``: candidates fitted in parallel threads (the answer does not depend on it).
     ``progress(message: str)`` is called at each stage. ``backend`` (from ``tuner.parallel.make_backend``,
@@ -95,9 +96,10 @@ def run_diagnosis(train, holdout, *, model: str = "seat", seed: int = DEFAULT_SE
         raise TunerInputError(f"seed must be an integer, got {seed!r}", fix="pass seed=2026 (or any integer)")
     seed = int(seed)
     try:
-        base = get_baseline(model)
+        base = model if isinstance(model, Baseline) else get_baseline(model)
+        model = base.name
     except ValueError as exc:
-        raise TunerInputError(str(exc), where="--model", fix="use --model seat or --model seat_linear") from None
+        raise TunerInputError(str(exc), where="--model", fix=f"use --model {' or '.join(BASELINE_NAMES)}") from None
     cands, skipped = _candidates(base, effects)
     train, holdout, fs = check_records(train, holdout, opt)
     k = int(round(opt.skip_s * fs))
@@ -129,7 +131,7 @@ def run_diagnosis(train, holdout, *, model: str = "seat", seed: int = DEFAULT_SE
     def floors_with(fits):
         """Noise floors (one seeded base-noise draw, the same for every call) with ``fits``' holdout sims."""
         rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(2,)))
-        return noise_floors(holdout, base_sim, fits, full, eff, fs, k, rng, opt)
+        return noise_floors(holdout, base_sim, fits, full, eff, fs, k, rng, opt, baseline=base)
 
     floors, noise_psd, seat_noise = floors_with(raws)
     floor_gap = float(np.mean(floors))
@@ -159,7 +161,9 @@ def run_diagnosis(train, holdout, *, model: str = "seat", seed: int = DEFAULT_SE
 
     # 2. where, on the baseline's holdout residual
     say("locating the gap on the holdout records")
-    where = locate(holdout, base_sim, floors, noise_psd, fs, k, base_travel, opt, params=baseline_fit.baseline,
+    # the force residual is 001's equation error: only for baselines in its parameters
+    force_params = baseline_fit.baseline if base.names == SEAT_KERNEL_NAMES else None
+    where = locate(holdout, base_sim, floors, noise_psd, fs, k, base_travel, opt, params=force_params,
                    seat_noise=seat_noise, rng=np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(3,))))
     force_signals = where.pop("_force_signals")
 
@@ -177,7 +181,7 @@ def run_diagnosis(train, holdout, *, model: str = "seat", seed: int = DEFAULT_SE
             travels = [float(np.max(np.abs(r.travel))) for r in train + holdout if r.travel is not None]
             proposal = propose_test(*pair, fs, float(np.mean(seat_noise)), opt,
                                     np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(5,))),
-                                    max_travel_m=max(travels) if travels else math.inf)
+                                    max_travel_m=max(travels) if travels else math.inf, baseline=base)
             if proposal is not None:
                 verdict["proposed_test"] = {kk: v for kk, v in proposal.to_dict().items() if kk != "grid"}
     best_name = ladder.rungs[-1].result.effect if ladder.rungs and verdict["effect"] != "unexplained" else verdict["effect"]
@@ -187,7 +191,7 @@ def run_diagnosis(train, holdout, *, model: str = "seat", seed: int = DEFAULT_SE
     per_record = _per_record(holdout, record_gaps, floors, meas_wrms, base_wrms, best)
 
     b_dict = baseline_fit.baseline
-    baseline = {"params": {n: {"value": b_dict[n], "unit": BASELINE_UNITS[n]} for n in BASELINE_NAMES},
+    baseline = {"params": {n: {"value": b_dict[n], "unit": base.units[n]} for n in base.names},
                 "free": list(base.free_names), "train_gap": float(baseline_fit.f), "holdout_gap": base_gap,
                 "gap_metric": GAP_METRIC, "noise_floor": floor_gap, "gap_over_noise": base_gap / floor_gap,
                 "per_record_gap": dict(zip([r.name for r in holdout], record_gaps)),

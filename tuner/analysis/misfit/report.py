@@ -12,7 +12,7 @@ from ...io.jsonable import to_jsonable
 from .options import DEFAULT_OPTIONS, MisfitOptions
 
 # the baselines `tuner diagnose --model` offers (its choices in tuner/cli.py; a test keeps them equal)
-DIAGNOSE_MODELS = ("seat", "seat_linear")
+DIAGNOSE_MODELS = ("seat", "seat_linear", "air_seat")
 DIAGNOSE_MIN_S = 5.0        # the diagnosis's skip_s + min_analysed_s: shorter records are refused
 
 
