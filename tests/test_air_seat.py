@@ -70,12 +70,22 @@ def test_kernel_polynomials_hold_the_closed_form(setup):
     assert np.max(np.abs(ev("inv_cos") - 1 / np.sqrt(1 - (h / link.arm_length_m) ** 2))) < 1e-7
 
 
-def test_curve_grid_holds_the_pchip_of_the_knots(setup):
+def test_curve_is_the_pchip_of_the_knots_continued_along_its_end_slopes(setup):
     from scipy.interpolate import PchipInterpolator
+    from tuner.rig.exudyn_rig import _table_function
     for table in (setup.spring, setup.damper):
-        x = np.linspace(table.knots_x[0], table.knots_x[-1], 2001)
-        ref = PchipInterpolator(table.knots_x, table.knots_f)(x)
-        assert np.max(np.abs(table(x) - ref)) < 1e-3 * np.ptp(table.knots_f)
+        lo, hi = table.knots_x[0], table.knots_x[-1]
+        x = np.linspace(lo - 0.3 * (hi - lo), hi + 0.3 * (hi - lo), 3001)
+        p = PchipInterpolator(table.knots_x, table.knots_f)
+        dp = p.derivative()
+        end = np.clip(x, lo, hi)
+        ref = p(end) + dp(end) * (x - end)                 # linear beyond the end knots
+        assert np.max(np.abs(table(x) - ref)) < 1e-12 * np.ptp(table.knots_f)
+        assert np.max(np.abs(table.slope(x) - dp(end))) < 1e-9 * np.max(np.abs(dp(end)))
+        assert np.max(np.abs(dp(x[(x >= lo) & (x <= hi)]))) <= table.max_slope() * (1 + 1e-12)
+        # the rig's plain-Python curve is the kernel's evaluation bit for bit
+        rig = _table_function(table)
+        assert np.array_equal(np.array([rig(v) for v in x]), table(x))
 
 
 def test_spring_polynomial_holds_table_times_ratio_over_the_travel(setup):

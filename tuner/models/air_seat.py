@@ -46,7 +46,7 @@ import numpy as np
 
 from ..simulation.model import Model
 from . import curve_table, scissor
-from .curve_table import table_lookup
+from .curve_table import curve_value
 from .scissor import poly6
 
 G_M_S2 = 9.80665             # 002 Eq. 5.2
@@ -97,7 +97,7 @@ OUTPUTS = {
 KERNEL_COEFFICIENTS = ("h0", "m_frame", "m_arms", "inv_m_payload", "spring_scale", "c_air", "damper_scale",
                        "k_cushion", "c_cushion", "pivot_static", "pivot_dynamic", "roller", "k_stop", "load")
 # the air spring's generalised force F_air(l_s(h)) r_s(h) at spring_scale 1 [N], a polynomial in z beside
-# the linkage's: one table read and one polynomial fewer per right-hand side (see ``spring_polynomial``)
+# the linkage's: one curve evaluation and one polynomial fewer per right-hand side (see ``spring_polynomial``)
 KERNEL_CURVES = scissor.KINEMATIC_CURVES + ("spring_q",)
 CONSTANTS = (("h_center", "inv_half_range")
              + tuple(f"{curve}_{i}" for curve in KERNEL_CURVES for i in range(scissor.POLY_DEGREE + 1))
@@ -148,10 +148,10 @@ class AirSeatSetup:
 
 def spring_polynomial(setup: AirSeatSetup) -> np.ndarray:
     """Power-series coefficients in z of Q_air(h) = F_air(l_s(h)) r_s(h) [N], the table spring's pull on
-    h at spring_scale 1. Why: the kernel's composition (polynomial l_s, table read, times r_s) is a
-    smooth function of h alone; on the example seat a degree-5 fit holds it to 4e-6 of the static load
-    (and its slope to 0.3 %, the table grid's own kinks), and costs five multiply-adds instead of two
-    scattered reads per set and right-hand side (tests/test_air_seat.py checks the fit)."""
+    h at spring_scale 1. Why: the kernel's composition (polynomial l_s, curve, times r_s) is a
+    smooth function of h alone; on the example seat a degree-5 fit holds it to 5e-6 of the static load
+    (and its slope to 0.02 %), and costs five multiply-adds instead of a curve evaluation per set and
+    right-hand side (tests/test_air_seat.py checks the fit)."""
     link, spring = setup.linkage, setup.spring
 
     def values(h):
@@ -169,8 +169,9 @@ def load_setup(path=None) -> AirSeatSetup:
 
 # ---------------------------------------------------------------- the equations (numba, written once)
 @nb.njit(inline="always")
-def air_seat_terms(states, inputs, coef, constants, sx0, sinv, sf, sdf, dx0, dinv, df_, ddf, extra_force):
-    """(dx, dv, du, dw, seat_acc, frame_acc, spring_force, damper_force) of the equations above, with
+def air_seat_terms(states, inputs, coef, constants, spring, damper, extra_force):
+    """(dx, dv, du, dw, seat_acc, frame_acc, spring_force, damper_force) of the equations above, the
+    two curves as ``curve_table.CurveTable.arrays`` (``spring``, ``damper``), with
     ``extra_force`` [N] a further generalised force resisting the travel (0 for the seat alone; the
     diagnosis's effects, ``tuner.effects.compose_air_seat``)."""
     x, v, u, w = states
@@ -188,9 +189,10 @@ def air_seat_terms(states, inputs, coef, constants, sx0, sinv, sf, sdf, dx0, din
     c_air_v = c_air * r_s * v
     q_spring = a_spring * poly6(z, qs0, qs1, qs2, qs3, qs4, qs5) - c_air_v * r_s
     # the spring's force along its axis is an output only (the right-hand side never reads it, so
-    # the compiler drops this table read from the integration loop)
-    f_spring = a_spring * table_lookup(poly6(z, ls0, ls1, ls2, ls3, ls4, ls5), sx0, sinv, sf, sdf)[0] - c_air_v
-    f_damper = b_damper * table_lookup(r_d * v, dx0, dinv, df_, ddf)[0]
+    # the compiler drops this curve from the integration loop)
+    f_spring = a_spring * curve_value(poly6(z, ls0, ls1, ls2, ls3, ls4, ls5), spring) - c_air_v
+    f_curve = curve_value(r_d * v, damper)
+    f_damper = b_damper * f_curve
     sat = min(max(v * friction_scale, -1.0), 1.0)
     zv = v * inv_stribeck
     friction = ((piv_d + (piv_s - piv_d) / (1.0 + zv * zv)) * inv_L * inv_c + roller * tan) * sat
@@ -199,8 +201,10 @@ def air_seat_terms(states, inputs, coef, constants, sx0, sinv, sf, sdf, dx0, din
     ic2_ = inv_c * inv_c
     mass = m_f + m_arms * ic2_ * (1.0 / 3.0)
     half_dm = m_arms * tan * ic2_ * inv_c * inv_L * (1.0 / 3.0)       # (1/2) dM/dh = m_arms s / (3 L c^4)
-    q = (q_spring - f_damper * r_d - friction - extra_force + stop + f_cushion - load
-         - (m_f + 0.5 * m_arms) * acc_b - half_dm * v * v)
+    # summed as a tree with the damper, the longest chain (v -> ratio -> curve), last: the kernel is
+    # bound by this chain's latency, not by the number of operations
+    q = ((((f_cushion - load) - (m_f + 0.5 * m_arms) * acc_b) + (q_spring + stop))
+         - ((friction + extra_force) + half_dm * v * v)) - f_curve * (b_damper * r_d)
     h_dd = q / mass
     frame_acc = acc_b + h_dd
     seat_acc = -f_cushion * inv_m_p
@@ -210,19 +214,13 @@ def air_seat_terms(states, inputs, coef, constants, sx0, sinv, sf, sdf, dx0, din
 _KERNEL_SOURCE = '''
 from {module} import air_seat_terms as _terms
 
-SX0 = {sx0!r}
-SINV = {sinv!r}
-SF = {sf}
-SDF = {sdf}
-DX0 = {dx0!r}
-DINV = {dinv!r}
-DF = {df}
-DDF = {ddf}
+SPRING = {spring}
+DAMPER = {damper}
 
 
 @nb.njit(inline="always")
 def terms_with_force(states, inputs, coef, constants, extra_force):
-    return _terms(states, inputs, coef, constants, SX0, SINV, SF, SDF, DX0, DINV, DF, DDF, extra_force)
+    return _terms(states, inputs, coef, constants, SPRING, DAMPER, extra_force)
 
 
 @nb.njit(inline="always")
@@ -239,10 +237,8 @@ def outputs(states, inputs, coef, constants):
 
 
 def _baked(spring, damper) -> tuple[str, str]:
-    lit = curve_table.array_literal
-    text = _KERNEL_SOURCE.format(module=__name__, sx0=spring.x0, sinv=1.0 / spring.dx, sf=lit(spring.f),
-                                 sdf=lit(spring.df), dx0=damper.x0, dinv=1.0 / damper.dx, df=lit(damper.f),
-                                 ddf=lit(damper.df))
+    text = _KERNEL_SOURCE.format(module=__name__, spring=curve_table.curve_literal(spring),
+                                 damper=curve_table.curve_literal(damper))
     return text, hashlib.sha256(text.encode()).hexdigest()[:10]
 
 

@@ -1,14 +1,20 @@
 """Tabulated force curves (002's SFORCE splines) for numba right-hand sides.
 
-A user supplies a curve as a CSV of knots (x, force). We pass it through a monotone cubic (PCHIP:
-no overshoot between knots, so a monotone curve stays monotone, as 002's ADAMS splines are cubic) and
-resample it on a uniform grid of ``N_KNOTS`` points, keeping the values and the slope of each
-interval; the kernel interpolates linearly between grid points. Why a uniform grid: the interval is
-found by one multiply and a floor instead of a search. Beyond the table the curve is continued
-along its end interval's slope (002 Sec. 5.2 extrapolates its fitted spring curve the same way).
+A user supplies a curve as a CSV of knots (x, force). The curve is the monotone cubic through them
+(PCHIP: no overshoot between knots, so a monotone curve stays monotone, as 002's ADAMS splines are
+cubic), continued beyond the end knots along its end slopes (002 Sec. 5.2 extrapolates its fitted
+spring curve the same way). It is held in truncated-power form: with x_r = min(x, x_end),
 
-The grid reproduces the PCHIP to well below 0.1 % of the force range for curves like 002's (checked
-in tests/test_air_seat.py against scipy's PchipInterpolator on the knots).
+    F(x) = f_0 + s_0 (x_r - x_0) + sum_k t_k^2 (a_k + b_k t_k) + s_end max(x - x_end, 0),
+    t_k = max(x_r - x_k, 0) over the interval starts x_0 .. x_{n-2},
+
+exact for a C1 piecewise cubic: at each knot only the curvature and its rate jump (a_k, b_k). Why
+this form and not a table read: it has no per-set index, so the kernel's loop over sets stays
+vectorised (an index read per set is a gather, which LLVM does not vectorise on every CPU), and it
+is branch-free. ``curve_value`` is the one evaluation: the kernel (the arrays baked in as constants,
+the loop unrolled by LLVM), ``CurveTable.__call__`` and the Exudyn rig (its plain-Python original,
+``curve_value.py_func``) all run it, so they agree bit for bit (tests/test_air_seat.py checks it
+against scipy's PchipInterpolator and the three paths against each other).
 """
 from __future__ import annotations
 
@@ -21,43 +27,62 @@ import numpy as np
 
 from ..errors import TunerInputError
 
-N_KNOTS = 257
-
 
 @dataclass(frozen=True)
 class CurveTable:
-    """A curve on a uniform grid: x0 [x unit], step dx, values f at the grid points, df the slope of
-    each interval (the last entry unused)."""
+    """The PCHIP of the knots (``knots_x``, ``knots_f``, its slopes ``knots_df`` at them) in
+    truncated-power form (module doc): ``starts`` the interval starts x_0 .. x_{n-2}, ``quad`` and
+    ``cubic`` the jumps a_k, b_k there, ``ends`` = (x_0, f_0, s_0, x_end, s_end)."""
     name: str
     x_unit: str
-    x0: float
-    dx: float
-    f: np.ndarray
-    df: np.ndarray
-    knots_x: np.ndarray          # the user's knots, kept for reports and tests
+    knots_x: np.ndarray
     knots_f: np.ndarray
+    knots_df: np.ndarray
+    starts: np.ndarray
+    quad: np.ndarray
+    cubic: np.ndarray
+    ends: np.ndarray
     source: str = "<memory>"
 
     @property
     def x_end(self) -> float:
-        return self.x0 + self.dx * (len(self.f) - 1)
+        return float(self.knots_x[-1])
+
+    @property
+    def arrays(self) -> tuple:
+        """(starts, quad, cubic, ends): ``curve_value``'s second argument."""
+        return self.starts, self.quad, self.cubic, self.ends
 
     def __call__(self, x) -> np.ndarray:
-        """The kernel's value at ``x`` (array or scalar)."""
+        """F(x) [force unit] (array or scalar), the kernel's value."""
         x = np.asarray(x, dtype=float)
-        return _values_and_slopes(x.ravel(), self.x0, 1.0 / self.dx, self.f, self.df)[0].reshape(x.shape)
+        return _values_and_slopes(np.ascontiguousarray(x.ravel()), self.arrays)[0].reshape(x.shape)
 
     def slope(self, x) -> np.ndarray:
+        """dF/dx (array or scalar): the derivative of the same form."""
         x = np.asarray(x, dtype=float)
-        return _values_and_slopes(x.ravel(), self.x0, 1.0 / self.dx, self.f, self.df)[1].reshape(x.shape)
+        return _values_and_slopes(np.ascontiguousarray(x.ravel()), self.arrays)[1].reshape(x.shape)
 
     def max_slope(self) -> float:
-        """Largest |dF/dx| of the interpolant (its interval slopes)."""
-        return float(np.max(np.abs(self.df)))
+        """Largest |dF/dx| of the curve: per interval at its ends or where the slope's quadratic
+        turns."""
+        x, f, d = self.knots_x, self.knots_f, self.knots_df
+        h = np.diff(x)
+        c2, c3 = _local_cubic(x, f, d)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.clip(np.nan_to_num(-c2 / (3.0 * c3)), 0.0, h)
+        inner = d[:-1] + t * (2.0 * c2 + 3.0 * c3 * t)
+        return float(max(np.max(np.abs(d)), np.max(np.abs(inner))))
 
 
-def from_knots(x, f, *, name: str, x_unit: str, source: str = "<memory>", monotone: str = "",
-               n_knots: int = N_KNOTS) -> CurveTable:
+def _local_cubic(x, f, d):
+    """Quadratic and cubic coefficients of each interval's Hermite cubic in t = x - x_k."""
+    h = np.diff(x)
+    delta = np.diff(f) / h
+    return (3.0 * delta - 2.0 * d[:-1] - d[1:]) / h, (d[:-1] + d[1:] - 2.0 * delta) / h ** 2
+
+
+def from_knots(x, f, *, name: str, x_unit: str, source: str = "<memory>", monotone: str = "") -> CurveTable:
     """A ``CurveTable`` from knots; ``monotone`` "increasing" / "decreasing" is enforced with a
     message naming ``source``, the row and the fix."""
     from scipy.interpolate import PchipInterpolator
@@ -65,13 +90,15 @@ def from_knots(x, f, *, name: str, x_unit: str, source: str = "<memory>", monoto
     x = np.asarray(x, dtype=float)
     f = np.asarray(f, dtype=float)
     _check_knots(x, f, name=name, x_unit=x_unit, source=source, monotone=monotone)
-    grid = np.linspace(x[0], x[-1], n_knots)
-    p = PchipInterpolator(x, f)
-    values = p(grid)
-    slopes = np.append(np.diff(values) / np.diff(grid), 0.0)    # per interval; the last one unused
-    return CurveTable(name=name, x_unit=x_unit, x0=float(grid[0]), dx=float(grid[1] - grid[0]),
-                      f=np.ascontiguousarray(values), df=np.ascontiguousarray(slopes),
-                      knots_x=x, knots_f=f, source=source)
+    d = PchipInterpolator(x, f).derivative()(x)        # PCHIP's slopes at the knots (Fritsch-Carlson)
+    c2, c3 = _local_cubic(x, f, d)
+    # the jump at x_k: interval k's coefficients minus interval k-1's re-expanded about x_k
+    quad = c2 - np.concatenate([[0.0], c2[:-1] + 3.0 * c3[:-1] * np.diff(x)[:-1]])
+    cubic = c3 - np.concatenate([[0.0], c3[:-1]])
+    arr = np.ascontiguousarray
+    return CurveTable(name=name, x_unit=x_unit, knots_x=x, knots_f=f, knots_df=d, starts=arr(x[:-1]),
+                      quad=arr(quad), cubic=arr(cubic), ends=np.array([x[0], f[0], d[0], x[-1], d[-1]]),
+                      source=source)
 
 
 def read_csv(path, *, name: str, x_column: str, f_column: str, x_unit: str, monotone: str = "") -> CurveTable:
@@ -128,26 +155,41 @@ def _check_knots(x, f, *, name, x_unit, source, monotone):
                                       "(average compression and extension as 002 Sec. 5.2 does)")
 
 
-# ---------------------------------------------------------------- kernel-side evaluation (numba)
+# ---------------------------------------------------------------- the evaluation (numba and plain Python)
 @nb.njit(inline="always")
-def table_lookup(x, x0, inv_dx, f, df):
-    """(value, slope) at ``x`` of the piecewise-linear interpolant of the grid values ``f``, whose
-    interval slopes are ``df``; beyond the ends it continues along the end interval's slope. Why linear
-    on a fine grid and not the cubic: two table reads instead of four, and the grid (``N_KNOTS``)
-    already holds the PCHIP to far below the curves' measurement error."""
-    t = (x - x0) * inv_dx
-    i = int(min(max(t, 0.0), f.shape[0] - 2.0))
-    return f[i] + df[i] * ((t - i) * (1.0 / inv_dx)), df[i]      # 1/inv_dx folds: the tables are constants
+def curve_value(x, curve):
+    """F(x) of ``curve`` = (starts, quad, cubic, ends) (``CurveTable.arrays``; module doc). Written
+    for numba and for plain Python floats and lists alike (``len``, ``min``, ``max``), the same
+    operations in the same order on both."""
+    starts, quad, cubic, ends = curve
+    xr = min(x, ends[3])
+    s = ends[1] + ends[2] * (xr - ends[0])
+    for k in range(len(starts)):
+        t = max(xr - starts[k], 0.0)
+        s = s + t * t * (quad[k] + cubic[k] * t)
+    return s + ends[4] * max(x - ends[3], 0.0)
 
 
 @nb.njit(cache=True)
-def _values_and_slopes(x, x0, inv_dx, f, df):
+def _values_and_slopes(x, curve):
+    starts, quad, cubic, ends = curve
     out = np.empty((2, x.size))
-    for k in range(x.size):
-        out[0, k], out[1, k] = table_lookup(x[k], x0, inv_dx, f, df)
+    for i in range(x.size):
+        out[0, i] = curve_value(x[i], curve)
+        xr = min(x[i], ends[3])
+        s = ends[2]
+        for k in range(len(starts)):
+            t = max(xr - starts[k], 0.0)
+            s = s + t * (2.0 * quad[k] + 3.0 * cubic[k] * t)
+        out[1, i] = s if x[i] <= ends[3] else ends[4]
     return out
 
 
 def array_literal(a: np.ndarray) -> str:
     """Source text of ``a`` exactly (repr of float64 round-trips), for baking a table into a kernel."""
     return "np.array([" + ", ".join(repr(float(v)) for v in a) + "])"
+
+
+def curve_literal(curve: CurveTable) -> str:
+    """Source text of ``curve.arrays`` exactly, for baking a curve into a kernel."""
+    return "(" + ", ".join(array_literal(a) for a in curve.arrays) + ")"

@@ -186,5 +186,8 @@ def polynomials_in_z(link: Linkage, values, degree: int = POLY_DEGREE, margin_m:
 
 @nb.njit(inline="always")
 def poly6(z, c0, c1, c2, c3, c4, c5):
-    """c0 + c1 z + ... + c5 z^5 (Horner)."""
-    return c0 + z * (c1 + z * (c2 + z * (c3 + z * (c4 + z * c5))))
+    """c0 + c1 z + ... + c5 z^5 in Estrin's order: as many operations as Horner's, but three
+    dependent multiply-adds instead of five (the air seat's kernel is bound by the latency of its
+    chain z -> damper ratio -> damper curve; z z is shared by the polynomials of one call)."""
+    zz = z * z
+    return (c0 + c1 * z) + zz * ((c2 + c3 * z) + zz * (c4 + c5 * z))

@@ -61,15 +61,14 @@ def base_motion(base_acc: np.ndarray, fs_hz: float):
 
 
 def _table_function(table, scale=1.0):
-    """A plain-Python evaluation of a ``CurveTable`` (the kernel's formula), fast for user functions."""
-    f, df = table.f.tolist(), table.df.tolist()
-    x0, inv, n2 = table.x0, 1.0 / table.dx, len(f) - 2
-    dx = table.dx
+    """``scale`` times a ``CurveTable`` in plain Python: the kernel's own ``curve_value`` run on
+    Python floats (its ``py_func``; no numba dispatch per call), so the rig's curve is the kernel's
+    bit for bit."""
+    from ..models.curve_table import curve_value
+    evaluate, arrays = curve_value.py_func, tuple(a.tolist() for a in table.arrays)
 
     def value(x):
-        t = (x - x0) * inv
-        i = int(min(max(t, 0.0), n2))
-        return scale * (f[i] + df[i] * ((t - i) * dx))
+        return scale * evaluate(x, arrays)
     return value
 
 
