@@ -57,6 +57,16 @@ def test_small_amplitude_rig_and_lumped_transmissibility_agree_within_2_percent_
     assert np.max(np.abs(np.angle(h_rig[band] / h_lumped[band]))) < 0.02
 
 
+def test_symbolic_force_laws_are_the_python_ones_bit_for_bit(setup):
+    """The rig records its force laws as Exudyn symbolic functions (C++) for speed; the same
+    functions run as Python callbacks must give the same run, every term on."""
+    base = np.random.default_rng(3).standard_normal(int(4 * 200)) * 1.5
+    runs = [build_and_run(setup, {"mu_static": 0.2}, base, 200.0, step_s=2.5e-3, symbolic=s) for s in (True, False)]
+    assert np.array_equal(runs[0].seat_acc, runs[1].seat_acc)
+    assert np.array_equal(runs[0].travel, runs[1].travel)
+    assert np.max(np.abs(runs[0].travel)) > 1e-3              # the seat moved
+
+
 def test_rig_at_rest_stays_at_the_lumped_static_height(setup):
     rig = build_and_run(setup, {}, np.zeros(100), FS_HZ, step_s=0.0025)
     assert np.max(np.abs(rig.travel)) < 1e-9 and np.max(np.abs(rig.seat_acc)) < 1e-6

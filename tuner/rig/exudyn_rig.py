@@ -5,9 +5,9 @@ front roller in the top frame's track), arm B (pinned to the top frame, its roll
 track), the top frame, and the payload (a mass point on the cushion). Joints: three revolute joints
 (base pivot, centre pivot, top pivot) and two point-on-line joints (``JointPrismatic2D`` without
 rotation constraint) for the rollers; the base plate's x and rotation are locked and its z coordinate
-is driven (``CoordinateConstraint`` with an offset user function) by the base displacement, the exact
-double integral of the recorded acceleration taken linear between samples, from rest (the same input
-the lumped kernel sees). Forces, each from the seat file's own data and not from the lumped equations:
+is driven (a ``CoordinateConstraint`` whose offset a pre-step function sets to the value at the step's
+end) by the base displacement, the exact double integral of the recorded acceleration taken linear
+between samples, from rest (the same input the lumped kernel sees). Forces, each from the seat file's own data and not from the lumped equations:
 
 * air spring and damper: ``SpringDamper`` connectors between their attachment points, force from the
   same curve tables (air spring push force plus its internal viscous damping; damper force of the
@@ -21,6 +21,10 @@ the lumped kernel sees). Forces, each from the seat file's own data and not from
   rotation coordinate;
 * end stops: a one-sided spring between the base plate's and the frame's vertical coordinates;
 * gravity on every body.
+
+The force laws are Python functions recorded once as Exudyn symbolic user functions (evaluated in
+C++; ``symbolic=False`` runs them as Python callbacks, with the same numbers, tests/test_rig.py): a
+Python call per connector and Newton iteration was most of the run's time.
 
 Arms are uniform bars (mass m_arms/2 each, inertia m L^2/12). Integrated with Exudyn's implicit
 generalised-alpha solver at a fixed step, from the static equilibrium found by its static solver.
@@ -60,19 +64,25 @@ def base_motion(base_acc: np.ndarray, fs_hz: float):
     return z, v
 
 
-def _table_function(table, scale=1.0):
+def _table_function(table, scale=1.0, ops=None):
     """``scale`` times a ``CurveTable`` in plain Python: the kernel's own ``curve_value`` run on
     Python floats (its ``py_func``; no numba dispatch per call), so the rig's curve is the kernel's
-    bit for bit."""
+    bit for bit. ``ops``: {"min": ..., "max": ...} to run the same code on other numbers (Exudyn's
+    symbolic ones, which record it once as an expression tree evaluated in C++)."""
+    import types
+
     from ..models.curve_table import curve_value
     evaluate, arrays = curve_value.py_func, tuple(a.tolist() for a in table.arrays)
+    if ops:
+        evaluate = types.FunctionType(evaluate.__code__, {**evaluate.__globals__, **ops}, evaluate.__name__)
 
     def value(x):
         return scale * evaluate(x, arrays)
     return value
 
 
-def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float, terms=TERMS, source="<rig>"):
+def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float, terms=TERMS, source="<rig>",
+                  symbolic: bool = True):
     """Build the rig for ``setup`` with parameter values ``params`` (name -> SI), drive it with
     ``base_acc`` [m/s^2] at ``fs_hz`` and return a ``RigResult`` at the record's samples."""
     import time as _time
@@ -100,6 +110,22 @@ def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float,
 
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
+    # The force laws below are written with mn / mx / sin and recorded once as Exudyn symbolic user
+    # functions (expression trees evaluated in C++): a Python callback per Newton iteration and
+    # connector cost most of the run's time. ``symbolic`` False runs the same functions in Python.
+    from exudyn.advancedUtilities import CreateSymbolicUserFunction
+    esym = exu.symbolic
+    ops = {"min": esym.min, "max": esym.max} if symbolic else None
+    mn, mx, sin = (esym.min, esym.max, esym.sin) if symbolic else (min, max, math.sin)
+    recorded = []
+
+    def add_force_law(obj, fn):
+        item = mbs.AddObject(obj)
+        if symbolic:
+            uf = CreateSymbolicUserFunction(mbs, fn, "springForceUserFunction", item)
+            mbs.SetObjectParameter(item, "springForceUserFunction", uf)
+            recorded.append(uf)          # the expression tree must outlive the solve
+        return item
     ground = mbs.AddObject(ObjectGround(referencePosition=[0, 0, 0]))
     n_ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0, 0, 0]))
     m_gc = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n_ground, coordinate=0))
@@ -140,11 +166,7 @@ def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float,
     dt = 1.0 / fs_hz
     n_t = len(acc)
 
-    driving = [False]          # the static solve calls this with its own pseudo-time: base at rest then
-
-    def base_z(mbs_, t, item, lOffset):
-        if not driving[0]:
-            return 0.0
+    def base_z(t):
         k = min(int(t * fs_hz), n_t - 2)
         tau = t - k * dt
         return (z_base[k] + v_base[k] * tau + acc[k] * tau * tau / 2
@@ -153,7 +175,13 @@ def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float,
     for coord in (0, 2):
         mbs.AddObject(CoordinateConstraint(markerNumbers=[m_gc, mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n_base, coordinate=coord))]))
     m_base_z = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n_base, coordinate=1))
-    mbs.AddObject(CoordinateConstraint(markerNumbers=[m_gc, m_base_z], offsetUserFunction=base_z))
+    o_drive = mbs.AddObject(CoordinateConstraint(markerNumbers=[m_gc, m_base_z], offset=0.0))
+
+    def drive(mbs_, t):
+        # the implicit solver satisfies the constraint at the step's end, the time Exudyn passes here:
+        # one Python call per step instead of one per Newton iteration (static solve: base at rest)
+        mbs_.SetObjectParameter(o_drive, "offset", base_z(t))
+        return True
 
     # linkage joints
     mbs.AddObject(RevoluteJoint2D(markerNumbers=[marker("base", link.arm_a_base_pivot), marker("arm_a", link.arm_a_base_pivot)]))
@@ -166,8 +194,8 @@ def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float,
                                        axisMarker0=[1, 0, 0], normalMarker1=[0, 1, 0], constrainRotation=False))
 
     # air spring and damper (with "geometry" off: vertical, at the design motion ratios, on the frame)
-    air = _table_function(setup.spring, p["spring_scale"])
-    damp = _table_function(setup.damper, p["damper_scale"])
+    air = _table_function(setup.spring, p["spring_scale"], ops)
+    damp = _table_function(setup.damper, p["damper_scale"], ops)
     if "geometry" in terms:
         def spring_uf(mbs_, t, item, dl, dl_t, k, d, f0):
             return -air(dl) + c_air * dl_t
@@ -175,8 +203,8 @@ def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float,
         def damper_uf(mbs_, t, item, dl, dl_t, k, d, f0):
             return damp(dl_t)
         for conn, uf in ((link.spring, spring_uf), (link.damper, damper_uf)):
-            mbs.AddObject(SpringDamper(markerNumbers=[marker(conn.lower_body, conn.lower), marker(conn.upper_body, conn.upper)],
-                                       referenceLength=0.0, springForceUserFunction=uf))
+            add_force_law(SpringDamper(markerNumbers=[marker(conn.lower_body, conn.lower), marker(conn.upper_body, conn.upper)],
+                                       referenceLength=0.0, springForceUserFunction=uf), uf)
     else:
         l_s0, r_s0 = (float(v[0]) for v in scissor.lengths_and_ratios(link, link.spring, h_d))
         _, r_d0 = (float(v[0]) for v in scissor.lengths_and_ratios(link, link.damper, h_d))
@@ -185,8 +213,8 @@ def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float,
             # u = frame z - base z minus its design value: forces of both elements reflected to the frame
             push = air(l_s0 + r_s0 * u) - c_air * r_s0 * v
             return -(push * r_s0 - damp(r_d0 * v) * r_d0)
-        mbs.AddObject(CoordinateSpringDamper(markerNumbers=[m_base_z, mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n_f, coordinate=1))],
-                                             springForceUserFunction=vertical_uf))
+        add_force_law(CoordinateSpringDamper(markerNumbers=[m_base_z, mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n_f, coordinate=1))],
+                                             springForceUserFunction=vertical_uf), vertical_uf)
 
     # cushion and payload
     seat_point = (frame_xy[0], frame_xy[1] + 0.1)
@@ -205,8 +233,8 @@ def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float,
         k_stop = p["k_stop"]
 
         def stop_uf(mbs_, t, item, u, v, k, d, off):
-            return -k_stop * (max(lo - u, 0.0) - max(u - hi, 0.0))
-        mbs.AddObject(CoordinateSpringDamper(markerNumbers=[m_base_z, m_frame_z], springForceUserFunction=stop_uf))
+            return -k_stop * (mx(lo - u, 0.0) - mx(u - hi, 0.0))
+        add_force_law(CoordinateSpringDamper(markerNumbers=[m_base_z, m_frame_z], springForceUserFunction=stop_uf), stop_uf)
 
     if "friction" in terms:
         spring_static = p["spring_scale"] * float(setup.spring(scissor.lengths_and_ratios(link, link.spring, h_d)[0][0]))
@@ -218,10 +246,10 @@ def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float,
 
         def pivot_uf(mbs_, t, item, u, w, k, d, off):
             z = w / vs_w
-            return (torque_d + (torque_s - torque_d) / (1.0 + z * z)) * min(max(w / eps_w, -1.0), 1.0)
-        mbs.AddObject(CoordinateSpringDamper(markerNumbers=[mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n_a, coordinate=2)),
+            return (torque_d + (torque_s - torque_d) / (1.0 + z * z)) * mn(mx(w / eps_w, -1.0), 1.0)
+        add_force_law(CoordinateSpringDamper(markerNumbers=[mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n_a, coordinate=2)),
                                                             mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n_b, coordinate=2))],
-                                             springForceUserFunction=pivot_uf))
+                                             springForceUserFunction=pivot_uf), pivot_uf)
         n_roller = 0.5 * (p["m_payload"] + p["m_frame"]) * G_M_S2
         f_roll = n_roller * (p["mu_rolling"] + p["mu_bearing"] * setup.bearing_radius_m / setup.roller_radius_m)
         eps_x = setup.friction_width_m_s * s0 / c0           # the lumped width at the roller (speed h' tan theta)
@@ -229,12 +257,15 @@ def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float,
         # (phi the arm's angle; its pivot does not move along x), so it enters as the generalised force
         # F dx_r/dphi on the arm's rotation coordinate: exact for the motion, and much cheaper in Exudyn
         # than a load reading marker velocities.
+        def roller_law(phi0):
+            def roller_uf(mbs_, t, item, u, w, k, d, off):
+                dx = -L * sin(phi0 + u)
+                return f_roll * mn(mx(dx * w / eps_x, -1.0), 1.0) * dx
+            return roller_uf
         for node, phi0 in ((n_a, theta0), (n_b, -theta0)):
-            def roller_uf(mbs_, t, item, u, w, k, d, off, phi0=phi0):
-                dx = -L * math.sin(phi0 + u)
-                return f_roll * min(max(dx * w / eps_x, -1.0), 1.0) * dx
-            mbs.AddObject(CoordinateSpringDamper(markerNumbers=[m_gc, mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=2))],
-                                                 springForceUserFunction=roller_uf))
+            roller_uf = roller_law(phi0)
+            add_force_law(CoordinateSpringDamper(markerNumbers=[m_gc, mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=2))],
+                                                 springForceUserFunction=roller_uf), roller_uf)
 
     s_seat = mbs.AddSensor(SensorBody(bodyNumber=o_p, outputVariableType=exu.OutputVariableType.Acceleration,
                                       storeInternal=True, writeToFile=False))
@@ -287,7 +318,7 @@ def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float,
     sim.timeIntegration.adaptiveStep = False
     sim.show.statistics = False
     sim.show.computationTime = False
-    driving[0] = True
+    mbs.SetPreStepUserFunction(drive)
     t0 = _time.perf_counter()
     ok = exu.SolveDynamic(mbs, sim, showHints=False, showCausingItems=False)
     wall = _time.perf_counter() - t0
