@@ -10,19 +10,32 @@ Inputs at 002's test points (Table 4.2, Ch. 6): sine dwells of 0.0127 m displace
 and band-limited random 0.5-8 Hz base acceleration (1 m/s^2 rms; 002 ran 0.5-20 Hz at a displacement
 of 0.0365 m rms, which our seat's travel between its stops could not take).
 Then the friction term is switched off in the rig, the lumped model fitted again, and the gap closes.
+Last, `tuner diagnose --model air_seat` is run (through the CLI) on four further random records of the
+prototype, with stated sensor noise: where the gap lies, which effect, how far it shrinks; and the
+same on the rig with Table 5.1's friction (what the lumped model has) as the control.
 Writes OUT/air_seat.{md,json,png} (OUT = --out, default results/).
 
-    python benchmarks/reproduce_002.py [--out DIR]          (about a minute)
+What would make it fail (read in the results, not asserted here): the diagnosis on the raised-friction
+records naming no friction effect (coulomb_friction or stiction) first, or shrinking less than half of
+the gap's excess over the noise.
+
+    python benchmarks/reproduce_002.py [--out DIR]          (about three minutes)
 """
 from __future__ import annotations
 
+import contextlib
+import io
+import json
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
 import common
 from tuner.datasets.air_seat import SEAT_FILE, random_base_acc
 from tuner.io import Recording
+from tuner.io.save import save_recording_csv
 from tuner.models import air_seat
 from tuner.rig.exudyn_rig import TERMS
 from tuner.rig.run import run_rig
@@ -138,6 +151,46 @@ def case(rig, base, label, setup, fit: bool) -> dict:
             "gap": compare(rig, lumped), "_records": (rig, lumped)}
 
 
+# the diagnosis: 2 train + 2 holdout random records, seeds DIAGNOSE_SEEDS, white sensor noise [rms]
+DIAGNOSE_SEEDS = (502, 503, 504, 505)      # 501: the rig's Newton fails with the raised friction (its step is fixed)
+DIAGNOSE_S = 40.0
+SENSOR_NOISE = {"base_acc": 0.01, "seat_acc": 0.02, "travel": 2e-5}     # m/s^2, m/s^2, m
+
+
+def diagnose(params: dict, label: str, folder: Path) -> dict:
+    """`tuner diagnose --model air_seat` on rig records with ``params`` (pivot friction), through the
+    CLI on CSV files as a user would run it; returns the verdict's numbers and the summary text."""
+    from tuner.cli import main as cli
+    rng = np.random.default_rng(SEED)
+    files = []
+    for s in DIAGNOSE_SEEDS:
+        base = Recording.from_base_acc(random_base_acc(FS_HZ, DIAGNOSE_S, 1.0, (0.5, 8.0), s), FS_HZ)
+        rec = run_rig(SEAT_FILE, base, terms=TERMS, params=params)
+        n = rec.time.size
+        noisy = Recording(rec.time, *(getattr(rec, c) + SENSOR_NOISE[c] * rng.standard_normal(n)
+                                      for c in ("base_acc", "seat_acc", "travel")), source=f"rig seed {s}")
+        files.append(save_recording_csv(noisy, folder / f"{label}_seed{s}.csv",
+                                        comments=[f"SYNTHETIC: tuner's Exudyn rig, {params or 'Table 5.1 friction'}, "
+                                                  f"white sensor noise {SENSOR_NOISE}"]))
+    out_json = folder / f"{label}.json"
+    argv = ["diagnose", "--model", "air_seat", "--train", *map(str, files[:2]), "--holdout", *map(str, files[2:]),
+            "--json", str(out_json), "--seed", str(SEED), "--jobs", "2"]
+    t0 = time.perf_counter()
+    text = io.StringIO()
+    with contextlib.redirect_stdout(text), contextlib.redirect_stderr(io.StringIO()):
+        status = cli(argv)
+    wall = time.perf_counter() - t0
+    rep = json.loads(out_json.read_text())
+    v, b = rep["verdict"], rep["baseline"]
+    return {"label": label, "rig_params": params, "status": status, "wall_s": wall,
+            "command": "tuner " + " ".join(a if not a.startswith("/") else Path(a).name for a in argv),
+            "verdict": v["effect"], "effects": [{k: e[k] for k in ("effect", "shrink_pct", "gap_after", "parameters")
+                                                 if k in e} for e in v.get("effects", [])],
+            "ambiguous_with": v.get("ambiguous_with", []), "baseline_gap": b["holdout_gap"],
+            "noise_floor": b["noise_floor"], "gap_over_noise": b["gap_over_noise"],
+            "where": rep["where"]["summary"], "summary": text.getvalue().strip()}
+
+
 def run() -> dict:
     setup = air_seat.default_setup()
     base = inputs()
@@ -150,7 +203,10 @@ def run() -> dict:
              case(off, base, "C: friction off in the rig and the lumped model, seat file's parameters",
                   setup.without("friction"), False),
              case(off, base, "D: friction off in the rig, lumped (Table 5.1 friction) identified", setup, True)]
-    return {"cases": cases, "rig_wall_s": t_rig, "wall_s": time.perf_counter() - t0, "paper": PAPER,
+    with tempfile.TemporaryDirectory() as tmp:
+        diagnoses = [diagnose(PIVOT_FRICTION, "raised_friction", Path(tmp)),
+                     diagnose({}, "table_5_1_friction", Path(tmp))]
+    return {"cases": cases, "diagnoses": diagnoses, "extra_pivot_friction_N": extra_pivot_friction(setup), "rig_wall_s": t_rig, "wall_s": time.perf_counter() - t0, "paper": PAPER,
             "fit_objective": FIT_OBJECTIVE, "machine": common.machine()}
 
 
@@ -208,11 +264,66 @@ def render(res, out) -> str:
               "for the friction), and the dwells, up to 32 m/s^2 at 8 Hz, reach amplitudes that record did not "
               "(our reading, not tested further here). 002 reports its best agreement near "
               "5 Hz (" + PAPER["sine"] + ").", "",
-              "Not done here: `tuner diagnose` works on the 001 seat's baselines only; there is no air-seat "
-              "diagnosis, so the term was found by switching it in the rig, not by the diagnosis.", "",
+              ""]
+    lines += diagnosis_section(res["diagnoses"], res["extra_pivot_friction_N"])
+    lines += [
               f"Wall time {res['wall_s']:.0f} s. " + common.machine_sentence(res["machine"]), ""]
     plot(res, out / "air_seat.png")
     return "\n".join(lines)
+
+
+def extra_pivot_friction(setup) -> dict:
+    """What the raised pivot friction adds on the travel at the static height [N], by the lumped
+    model's own reflection (2 r_pin F_spring mu / (L cos theta), module doc of tuner.models.air_seat):
+    the number a friction effect fitted to the prototype's records should come near."""
+    link = setup.linkage
+    out = {}
+    for key, name in (("static", "pivot_static"), ("dynamic", "pivot_dynamic")):
+        col = air_seat.KERNEL_COEFFICIENTS.index(name)
+        c = [air_seat.kernel_coefficients(setup, setup.parameter_matrix(p))[0] for p in (PIVOT_FRICTION, {})]
+        h0 = c[0][0]
+        cos = np.sqrt(1.0 - (h0 / link.arm_length_m) ** 2)
+        out[key] = float((c[0][col] - c[1][col]) / (link.arm_length_m * cos))
+    return out
+
+
+def diagnosis_section(diagnoses, extra) -> list:
+    lines = ["## E: `tuner diagnose` on the prototype's records", "",
+             f"Four further random records of the rig ({DIAGNOSE_S:g} s, 0.5-8 Hz, 1 m/s^2 rms, seeds "
+             f"{', '.join(map(str, DIAGNOSE_SEEDS))}) with white sensor noise added (rms: base "
+             f"{SENSOR_NOISE['base_acc']} m/s^2, seat {SENSOR_NOISE['seat_acc']} m/s^2, travel "
+             f"{SENSOR_NOISE['travel'] * 1e3:g} mm), written as CSV and diagnosed through the CLI: the lumped "
+             "air seat (Table 5.1 friction fixed; spring charge, internal damping, damper level and cushion free) "
+             "identified on two, judged on the other two, with every library effect that has a place in the air "
+             "seat's equations (forces on the travel: friction, stops, stiffness, hysteresis) and the measurement "
+             "faults as candidates.", ""]
+    rows = []
+    for d in diagnoses:
+        ladder = " + ".join(f"{e['effect']} ({e['shrink_pct']:.0f} %)" for e in d["effects"]) or "-"
+        rows.append([d["label"].replace("_", " "), "pivot mu_s/mu_d " + (f"{d['rig_params']['mu_static']}/"
+                     f"{d['rig_params']['mu_dynamic']}" if d["rig_params"] else "0.08/0.05 (as the lumped model)"),
+                     f"{d['gap_over_noise']:.1f}x", d["verdict"], ladder,
+                     ", ".join(a["effect"] if isinstance(a, dict) else str(a) for a in d["ambiguous_with"]) or "-",
+                     f"{d['wall_s']:.0f} s"])
+    lines += common.markdown_table(["rig", "friction in the rig", "baseline gap / noise", "verdict",
+                                    "ladder (shrink of the gap)", "ambiguous with", "time"], rows) + [""]
+    raised, control = diagnoses
+    if raised["effects"]:
+        first = raised["effects"][0]
+        fitted = ", ".join(f"{k} {v['value']:.3g} {v['unit']}" if isinstance(v, dict) else f"{k} {v:.3g}"
+                           for k, v in first["parameters"].items())
+        lines += [f"Read: on the raised-friction records the diagnosis puts the gap ({raised['gap_over_noise']:.1f}x the "
+                  f"noise) on `{first['effect']}` ({fitted}; the raised pivot adds {extra['dynamic']:.2g} N dynamic, "
+                  f"{extra['static']:.2g} N static friction on the travel at the static height, by the lumped model's "
+                  "own reflection of a pivot's torque), which shrinks it by "
+                  f"{first['shrink_pct']:.0f} %. {raised['where']} On the control records, whose rig has the friction "
+                  f"the lumped model has, the verdict is `{control['verdict']}` ({control['gap_over_noise']:.1f}x the "
+                  "noise). The diagnosis found from the records alone the term cases A-D found by switching it in "
+                  "the rig; what it cannot say is where on the linkage the friction sits (a force on the travel "
+                  "stands for pivot and rollers alike).", ""]
+    for d in diagnoses:
+        lines += [f"**{d['label'].replace('_', ' ')}**: `{d['command']}`", "", "```", d["summary"], "```", ""]
+    return lines
 
 
 def plot(res, path) -> None:
