@@ -109,6 +109,16 @@ def test_damper_table_beside_the_result(match_run):
     assert (out / "damper.png").stat().st_size > 0 and "## Damper for the supplier" in summary
 
 
+def test_a_forced_rerun_without_the_grid_leaves_no_landscape_of_the_earlier_run(tmp_path):
+    assert tuner("optimize", "--out", tmp_path, "--quiet").returncode == 0
+    assert (tmp_path / "landscape.png").exists()
+    (tmp_path / "mine.txt").write_text("a file of the user's")
+    assert tuner("optimize", "--out", tmp_path, "--quiet", "--no-landscape", "--force").returncode == 0
+    assert not (tmp_path / "landscape.png").exists()
+    assert (tmp_path / "mine.txt").read_text() == "a file of the user's"
+    assert (tmp_path / "result.json").exists() and (tmp_path / "damper.png").exists()
+
+
 def test_no_landscape_skips_the_grid(tmp_path):
     r = tuner("optimize", "--out", tmp_path, "--quiet", "--no-landscape")
     assert r.returncode == 0, r.stderr

@@ -200,8 +200,8 @@ def _run_problem(args, kind):
     out = args.out or Path("out") / safe_name(problem.name)
     checkpoint = out / CHECKPOINT_NAME
     owner = str(Path(path).resolve())
-    names = ("result.json", "summary.md", "evaluations.csv", "convergence.png", "landscape.png", "damper.csv",
-             "damper.png", "pareto.csv", "pareto.png", CHECKPOINT_NAME)
+    from .runs import OPTIONAL_OUTPUTS
+    names = ("result.json", "summary.md", "evaluations.csv", "convergence.png") + OPTIONAL_OUTPUTS + (CHECKPOINT_NAME,)
     inputs = _problem_inputs(path, problem, records, args)
     check_dir(out, inputs=inputs, force=True, names=names)     # writable at all; the rest once we know more
     _refuse_legacy_checkpoint(out, args.resume)

@@ -98,6 +98,11 @@ def _polish(problem, result, seed, backend, progress=None):
                    message=f"{result.message}; polished by local search, {method} ({local.message})")
 
 
+# outputs a run writes only for some problems or options: one left by an earlier run into the same
+# folder (--force) would be read as this run's, so write_outputs removes the ones it did not write
+OPTIONAL_OUTPUTS = ("landscape.png", "damper.csv", "damper.png", "pareto.csv", "pareto.png")
+
+
 def write_outputs(problem, result, out_dir, *, jobs: int = 1, backend=None, identifiability=None,
                   landscape_n: int = 31, landscape: bool = True, misfit="auto"):
     """result.json, evaluations.csv (every evaluated point), summary.md and figures in out_dir (each
@@ -161,6 +166,10 @@ def write_outputs(problem, result, out_dir, *, jobs: int = 1, backend=None, iden
         files["evaluations"] = out / "evaluations.csv"
         atomic_write_text(files["evaluations"], result.evaluations.to_csv_text())
     atomic_write_text(files["summary"], report.summary_markdown(problem, result, sections))
+    written = set(files.values())
+    for name in OPTIONAL_OUTPUTS:
+        if out / name not in written:
+            (out / name).unlink(missing_ok=True)
     # result.json last: its presence marks a finished run (io.outputs refuses to overwrite it unasked)
     atomic_write_text(files["json"], json.dumps(payload, indent=2))
     return files
