@@ -3,7 +3,9 @@
 ``run_diagnosis(train, holdout, model="seat")`` (``run.py``):
 
 1. **Baseline.** Identify the baseline model's free parameters (``tuner.effects.baselines``; for
-   001's seat K_s1, K_s3, K_b, C_s, C_1, C_2, F_0 with m = 65 kg known) on the train records with the
+   001's seat K_s1, K_s3, K_b, C_s, C_1, C_2, F_0 with m = 65 kg known; for 002's air seat its spring
+   charge, internal damping, damper level and cushion, effects acting as forces on its travel,
+   ``tuner.effects.compose_air_seat``) on the train records with the
    normalised time-domain residual of the seat acceleration (which pins them, unlike one RMS per
    record), by the Table 2 island GA and a batched Levenberg-Marquardt polish
    (``tuner.effects.problem.fit``).
