@@ -62,6 +62,12 @@ def main(argv=None) -> int:
              f"{lp['ms_per_evaluation']['air_seat']:.3f} ms per evaluation: ratio {lp['ratio']:.2f} (target <= 2).", ""]
     lines += [f"Rig ({k}): {v['simulated_s']:g} s in {v['wall_s']:.2f} s, {v['real_time_factor']:.0f}x real time "
               "(target >= 20x)." for k, v in rg.items()]
+    # what fails: the ratio above 2, or the rig slower than 20x real time with every term on
+    lines += ["", f"- {'PASS' if lp['ratio'] <= lp['target_ratio'] else 'FAIL'}: lumped air seat <= 2x the 001 "
+                  f"seat per evaluation (measured {lp['ratio']:.2f}x)",
+              f"- {'PASS' if rg['all terms']['real_time_factor'] >= 20 else 'FAIL'}: rig with every term >= 20x "
+              f"real time on one core (measured {rg['all terms']['real_time_factor']:.0f}x)", "",
+              common.machine_sentence(res["machine"])]
     out = args.out
     (out / "speed_air_seat.md").write_text("\n".join(lines) + "\n")
     (out / "speed_air_seat.json").write_text(json.dumps(res, indent=2, default=str))
