@@ -4,7 +4,7 @@ transmissibility, and a diagnosis of records from the Exudyn rig, an engine that
 lumped model's equations."""
 from __future__ import annotations
 
-from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -122,3 +122,45 @@ def test_diagnosis_names_raised_pivot_friction_in_the_multibody_rig(tmp_path):
     assert rep.baseline["gap_over_noise"] > 3
     assert v["effect"] == "coulomb_friction"
     assert v["effects"][0]["shrink_pct"] > 50
+
+
+def _cli(*args):
+    import subprocess
+    import sys
+    return subprocess.run([sys.executable, "-m", "tuner.cli", *map(str, args)], capture_output=True, text=True)
+
+
+RIG_RECORD = Path(air_seat.DEFAULT_SEAT).parent / "rig_random_0p5_8hz.csv"
+
+
+def test_diagnose_refuses_a_seat_file_without_the_air_seat_baseline(tmp_path):
+    r = _cli("diagnose", "--seat", air_seat.DEFAULT_SEAT, "--train", RIG_RECORD, "--holdout", RIG_RECORD,
+             "--json", tmp_path / "d.json")
+    assert r.returncode == 2 and "--model air_seat" in r.stderr and "Traceback" not in r.stderr
+    assert not (tmp_path / "d.json").exists()
+
+
+def test_diagnose_names_the_bad_key_of_the_users_seat_file(tmp_path):
+    import shutil
+    for f in Path(air_seat.DEFAULT_SEAT).parent.iterdir():
+        if f.suffix in (".toml", ".csv") and f.name != RIG_RECORD.name:
+            shutil.copy(f, tmp_path / f.name)
+    seat = tmp_path / "seat.toml"
+    seat.write_text(seat.read_text().replace("top_track_x = [0.34, 0.41]", "top_track_x = [0.34, 0.37]"))
+    r = _cli("diagnose", "--model", "air_seat", "--seat", seat, "--train", RIG_RECORD, "--holdout", RIG_RECORD,
+             "--json", tmp_path / "d.json")
+    assert r.returncode == 2 and str(seat) in r.stderr and "hardpoints.top_track_x" in r.stderr, r.stderr
+    assert "Traceback" not in r.stderr and not (tmp_path / "d.json").exists()
+
+
+def test_a_users_seat_file_makes_its_own_baseline(tmp_path):
+    import shutil
+    for f in Path(air_seat.DEFAULT_SEAT).parent.iterdir():
+        if f.suffix in (".toml", ".csv") and f.name != RIG_RECORD.name:
+            shutil.copy(f, tmp_path / f.name)
+    seat = tmp_path / "seat.toml"
+    seat.write_text(seat.read_text().replace("m_payload = 75.0", "m_payload = 80.0"))
+    from tuner.effects.baselines import air_seat_baseline
+    base = air_seat_baseline(air_seat.load_setup(seat))
+    assert base.fixed["m_payload"] == 80.0 and str(seat) in base.description
+    assert get_baseline("air_seat").fixed["m_payload"] == 75.0

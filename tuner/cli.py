@@ -112,7 +112,9 @@ def _parser() -> argparse.ArgumentParser:
     _force_flag(p)
     p = sub.add_parser("diagnose", help="diagnose the sim-to-real gap: where, which unmodelled effect, how far it shrinks")
     p.add_argument("--model", choices=("seat", "seat_linear", "air_seat"), default="seat",
-                   help="baseline model (default seat, 001; air_seat: 002's air seat of the bundled seat file)")
+                   help="baseline model (default seat, 001; air_seat: 002's air seat, of --seat or the bundled seat file)")
+    p.add_argument("--seat", type=Path, default=None, metavar="SEAT.toml",
+                   help="with --model air_seat: your seat file (hardpoints, curves, parameters; as tuner rig reads)")
     p.add_argument("--train", type=Path, nargs="+", required=True, help="recordings to identify on")
     p.add_argument("--holdout", type=Path, nargs="+", required=True, help="recordings to judge the gap on")
     p.add_argument("--effects", nargs="+", default=None,
@@ -529,8 +531,17 @@ def _diagnose(args):
         if unknown:
             raise TunerInputError(f"unknown effect {unknown[0]!r}", where="--effects",
                                   fix=f"choose from {', '.join(EFFECT_NAMES + FAULT_NAMES)}")
+    model = args.model
+    if args.seat is not None:
+        if args.model != "air_seat":
+            raise TunerInputError(f"--seat is a seat file for the air seat, but the baseline is {args.model!r}",
+                                  where="--seat", fix="add --model air_seat, or drop --seat")
+        from .effects.baselines import air_seat_baseline
+        from .models.air_seat import load_setup
+        model = air_seat_baseline(load_setup(args.seat))      # bad files: one message naming file and key
     from .io.outputs import check_dir, check_file
-    inputs = list(args.train) + list(args.holdout) + ([args.map] if args.map else [])
+    inputs = (list(args.train) + list(args.holdout) + ([args.map] if args.map else [])
+              + ([args.seat] if args.seat else []))
     check_file(args.json, inputs=inputs, flag="--json", force=args.force)
     if args.out:
         check_dir(args.out, inputs=inputs, force=True, names=("plot.png",))
@@ -550,7 +561,7 @@ def _diagnose(args):
     if args.backend == "dask" or args.scheduler:
         args.backend = "dask"
         backend = _backend(args)
-    rep = run_diagnosis(train, holdout, model=args.model, seed=args.seed, jobs=args.jobs, effects=args.effects,
+    rep = run_diagnosis(train, holdout, model=model, seed=args.seed, jobs=args.jobs, effects=args.effects,
                         backend=backend, progress=lambda msg: sys.stderr.write(f"  {msg}\n"))
     print(rep.summary)      # before writing: a failing disk cannot lose the answer
     atomic_write_text(args.json, json.dumps({**json.loads(rep.to_json()), "records": {
