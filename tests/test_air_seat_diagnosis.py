@@ -133,6 +133,15 @@ def _cli(*args):
 RIG_RECORD = Path(air_seat.DEFAULT_SEAT).parent / "rig_random_0p5_8hz.csv"
 
 
+def _seat_file_copy(tmp_path) -> Path:
+    """The bundled seat file and its curves, copied to ``tmp_path`` (the user's own seat file)."""
+    import shutil
+    for f in Path(air_seat.DEFAULT_SEAT).parent.iterdir():
+        if f.suffix in (".toml", ".csv") and f.name != RIG_RECORD.name:
+            shutil.copy(f, tmp_path / f.name)
+    return tmp_path / "seat.toml"
+
+
 def test_diagnose_refuses_a_seat_file_without_the_air_seat_baseline(tmp_path):
     r = _cli("diagnose", "--seat", air_seat.DEFAULT_SEAT, "--train", RIG_RECORD, "--holdout", RIG_RECORD,
              "--json", tmp_path / "d.json")
@@ -141,11 +150,7 @@ def test_diagnose_refuses_a_seat_file_without_the_air_seat_baseline(tmp_path):
 
 
 def test_diagnose_names_the_bad_key_of_the_users_seat_file(tmp_path):
-    import shutil
-    for f in Path(air_seat.DEFAULT_SEAT).parent.iterdir():
-        if f.suffix in (".toml", ".csv") and f.name != RIG_RECORD.name:
-            shutil.copy(f, tmp_path / f.name)
-    seat = tmp_path / "seat.toml"
+    seat = _seat_file_copy(tmp_path)
     seat.write_text(seat.read_text().replace("top_track_x = [0.34, 0.41]", "top_track_x = [0.34, 0.37]"))
     r = _cli("diagnose", "--model", "air_seat", "--seat", seat, "--train", RIG_RECORD, "--holdout", RIG_RECORD,
              "--json", tmp_path / "d.json")
@@ -154,11 +159,7 @@ def test_diagnose_names_the_bad_key_of_the_users_seat_file(tmp_path):
 
 
 def test_a_users_seat_file_makes_its_own_baseline(tmp_path):
-    import shutil
-    for f in Path(air_seat.DEFAULT_SEAT).parent.iterdir():
-        if f.suffix in (".toml", ".csv") and f.name != RIG_RECORD.name:
-            shutil.copy(f, tmp_path / f.name)
-    seat = tmp_path / "seat.toml"
+    seat = _seat_file_copy(tmp_path)
     seat.write_text(seat.read_text().replace("m_payload = 75.0", "m_payload = 80.0"))
     from tuner.effects.baselines import air_seat_baseline
     base = air_seat_baseline(air_seat.load_setup(seat))

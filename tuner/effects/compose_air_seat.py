@@ -22,16 +22,16 @@ set's numbers do not depend on the batch it is simulated in.
 """
 from __future__ import annotations
 
-import numpy as np
-
 import itertools
 import math
+
+import numpy as np
 
 from ..models import air_seat
 from ..simulation import Model, simulate
 from ..simulation.step import STABILITY_LIMIT
-from .compose import OUTPUTS, canonical, entry_points
-from .kernel import effect_columns
+from .compose import OUTPUTS, entry_points
+from .kernel import checked_effect_inputs
 
 _FSCALE = air_seat.CONSTANTS.index("friction_scale")
 _N_COEF = len(air_seat.KERNEL_COEFFICIENTS)
@@ -69,13 +69,12 @@ def _set_terms(states, inputs, coef, constants):
 ''' + entry_points("_set_terms", len(states))
 
 
-def equivalent_seat_coefficients(seat_model: Model, coef: np.ndarray, constants: tuple) -> np.ndarray:
+def equivalent_seat_coefficients(coef: np.ndarray, constants: tuple, rate: np.ndarray) -> np.ndarray:
     """(N, 8) stand-ins for 001's kernel coefficients, for the effects' ``fastest_rate`` estimates:
     the frame alone as the mass (1/m_f: the lightest body the travel moves), the seat's fastest
-    rate folded into one stiffness (k_s1 = m_f rate^2), no damping, and twice the friction force at
-    the pivots and rollers (the air seat's own estimate) as f_0."""
+    rate ``rate`` [1/s] folded into one stiffness (k_s1 = m_f rate^2), no damping, and twice the
+    friction force at the pivots and rollers (the air seat's own estimate) as f_0."""
     m_f = coef[:, air_seat.KERNEL_COEFFICIENTS.index("m_frame")]
-    rate = np.asarray(seat_model.fastest_rate(coef, constants), dtype=float)
     inv_l = constants[air_seat.CONSTANTS.index("inv_L")]
     col = {n: coef[:, air_seat.KERNEL_COEFFICIENTS.index(n)] for n in ("pivot_static", "pivot_dynamic", "roller")}
     friction = 2.0 * (np.maximum(col["pivot_static"], col["pivot_dynamic"]) * inv_l + col["roller"])
@@ -96,7 +95,7 @@ def composed_air_seat_model(setup, effects: tuple) -> Model:
 
     def rate(coef, constants):
         rates = [np.asarray(seat_model.fastest_rate(coef[:, :n], constants), dtype=float)]
-        equiv = equivalent_seat_coefficients(seat_model, coef[:, :n], constants)
+        equiv = equivalent_seat_coefficients(coef[:, :n], constants, rates[0])
         col = n
         for e in effects:
             rates.append(np.asarray(e.fastest_rate(equiv, coef[:, col:col + e.n_params], constants[_FSCALE]), dtype=float))
@@ -146,15 +145,8 @@ def simulate_air_seat_effects(setup, effects, full, effect_params, base_acc, fs_
     if full.shape[1] != len(air_seat.PARAMETER_NAMES):
         raise ValueError(f"air-seat parameters must have {len(air_seat.PARAMETER_NAMES)} columns "
                          f"({', '.join(air_seat.PARAMETER_NAMES)}), got {full.shape}")
-    effects, effect_params = tuple(effects), tuple(effect_params)
-    if len(effect_params) != len(effects):
-        raise ValueError(f"{len(effects)} effects but {len(effect_params)} parameter arrays; pass one per effect")
-    columns = {e.name: effect_columns(e, p, len(full)) for e, p in zip(effects, effect_params)}
-    ordered = canonical(effects)
+    ordered, columns, base_acc = checked_effect_inputs(effects, effect_params, len(full), base_acc)
     with np.errstate(invalid="ignore", divide="ignore"):
-        coef = np.hstack([air_seat.kernel_coefficients(setup, full)] + [columns[e.name] for e in ordered])
-    base_acc = np.asarray(base_acc, dtype=float)
-    if base_acc.ndim != 1:
-        raise ValueError(f"base_acc must be one record, shape (T,), got shape {base_acc.shape}")
+        coef = np.hstack([air_seat.kernel_coefficients(setup, full)] + columns)
     return simulate(composed_air_seat_model(setup, ordered), coef, base_acc[None, :], fs_hz, outputs,
                     max_step_s=max_step(setup, ordered), constants=setup.constants(), threads=threads)

@@ -46,20 +46,26 @@ def simulate_effects(effects, baseline_params, effect_params, base_acc, fs_hz: f
     full = np.atleast_2d(np.asarray(baseline_params, dtype=float))
     if full.shape[1] != len(NAMES):
         raise ValueError(f"baseline parameters must have {len(NAMES)} columns ({', '.join(NAMES)}), got {full.shape}")
-    effects = tuple(effects)
-    effect_params = tuple(effect_params)
+    ordered, columns, base_acc = checked_effect_inputs(effects, effect_params, len(full), base_acc)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        coef = np.hstack([coefficients(full)] + columns)
+    return simulate(composed_model(ordered), coef, base_acc[None, :], fs_hz, outputs, max_step_s=max_step_s,
+                    constants=(1.0 / friction_width_m_s,), threads=threads)
+
+
+def checked_effect_inputs(effects, effect_params, n: int, base_acc) -> tuple:
+    """(effects in ``canonical`` order, their (n, n_params) parameter blocks in that order, base_acc as
+    a float array) for ``n`` rows; ValueError for a parameter array per effect missing, a wrong shape
+    or more than one record. Shared by every baseline's composition."""
+    effects, effect_params = tuple(effects), tuple(effect_params)
     if len(effect_params) != len(effects):
         raise ValueError(f"{len(effects)} effects but {len(effect_params)} parameter arrays; pass one per effect")
-    n = full.shape[0]
     columns = {e.name: effect_columns(e, p, n) for e, p in zip(effects, effect_params)}
     ordered = canonical(effects)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        coef = np.hstack([coefficients(full)] + [columns[e.name] for e in ordered])
     base_acc = np.asarray(base_acc, dtype=float)
     if base_acc.ndim != 1:
         raise ValueError(f"base_acc must be one record, shape (T,), got shape {base_acc.shape}")
-    return simulate(composed_model(ordered), coef, base_acc[None, :], fs_hz, outputs, max_step_s=max_step_s,
-                    constants=(1.0 / friction_width_m_s,), threads=threads)
+    return ordered, [columns[e.name] for e in ordered], base_acc
 
 
 def simulate_effect(effect: Effect, baseline_params, effect_params, base_acc, fs_hz: float,
@@ -71,4 +77,5 @@ def simulate_effect(effect: Effect, baseline_params, effect_params, base_acc, fs
                             max_step_s=max_step_s, friction_width_m_s=friction_width_m_s, threads=threads)
 
 
-__all__ = ["EffectResponse", "MAX_STEP_S", "OUTPUTS", "effect_columns", "simulate_effect", "simulate_effects"]
+__all__ = ["EffectResponse", "MAX_STEP_S", "OUTPUTS", "checked_effect_inputs", "effect_columns", "simulate_effect",
+           "simulate_effects"]

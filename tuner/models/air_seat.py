@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import hashlib
 from dataclasses import dataclass, replace
+from functools import cached_property
 from pathlib import Path
 
 import numba as nb
@@ -130,6 +131,13 @@ class AirSeatSetup:
         return np.array([[merged[n] for n in PARAMETER_NAMES]])
 
     def constants(self) -> tuple:
+        """The kernel's per-call constants (``CONSTANTS`` order)."""
+        return self._constants
+
+    @cached_property
+    def _constants(self) -> tuple:
+        # why cached: the polynomial fits behind it take ~3 ms, and every simulation (each Jacobian of a
+        # fit) asks for them; a setup is frozen, and ``replace`` makes a new one with its own cache
         link = self.linkage
         hc, inv_half, polys = scissor.kinematic_polynomials(link)
         polys["spring_q"] = spring_polynomial(self)
@@ -327,10 +335,12 @@ def equilibrium_height(setup: AirSeatSetup, params) -> np.ndarray:
     """Static height h0 [m] of each parameter set (N,), NaN where the load is not carried."""
     p = np.atleast_2d(np.asarray(params, dtype=float))
     link = setup.linkage
-    hc, inv_half, _ = scissor.kinematic_polynomials(link)
+    k = setup.constants()            # the kernel's own centre, scale and spring polynomial
+    hc, inv_half = k[CONSTANTS.index("h_center")], k[CONSTANTS.index("inv_half_range")]
+    q = CONSTANTS.index("spring_q_0")
     scale = np.ascontiguousarray(p[:, PARAMETER_NAMES.index("spring_scale")])
     return _equilibrium(scale, np.ascontiguousarray(static_load(p)), link.stops_h[0], link.stops_h[1], hc, inv_half,
-                        np.ascontiguousarray(spring_polynomial(setup)))
+                        np.array(k[q:q + scissor.POLY_DEGREE + 1]))
 
 
 def kernel_coefficients(setup: AirSeatSetup, params) -> np.ndarray:

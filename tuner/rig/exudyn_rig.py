@@ -115,8 +115,9 @@ def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float,
     # connector cost most of the run's time. ``symbolic`` False runs the same functions in Python.
     from exudyn.advancedUtilities import CreateSymbolicUserFunction
     esym = exu.symbolic
-    ops = {"min": esym.min, "max": esym.max} if symbolic else None
-    mn, mx, sin = (esym.min, esym.max, esym.sin) if symbolic else (min, max, math.sin)
+    ops = ({"min": esym.min, "max": esym.max, "sin": esym.sin} if symbolic
+           else {"min": min, "max": max, "sin": math.sin})
+    mn, mx, sin = ops["min"], ops["max"], ops["sin"]
     recorded = []
 
     def add_force_law(obj, fn):
