@@ -188,7 +188,7 @@ def diagnose(params: dict, label: str, folder: Path) -> dict:
                                                  if k in e} for e in v.get("effects", [])],
             "ambiguous_with": v.get("ambiguous_with", []), "baseline_gap": b["holdout_gap"],
             "noise_floor": b["noise_floor"], "gap_over_noise": b["gap_over_noise"],
-            "where": rep["where"]["summary"], "summary": text.getvalue().strip()}
+            "where": rep["where"]["summary"], "summary": text.getvalue().replace(str(folder) + "/", "").strip()}      # no temp paths in results
 
 
 def run() -> dict:
