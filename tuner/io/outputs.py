@@ -182,14 +182,19 @@ class RunLock:
         self.note = None
 
     def _create(self) -> bool:
+        # The lock appears with its owner already in it: written to a private file first, then linked
+        # into place (atomic, and it fails if the lock exists). Created empty and filled after, a
+        # second run could read it in between, find no owner, take it for stale and remove it.
+        tmp = self.path.with_name(f"{LOCK_NAME}.{os.getpid()}.tmp")
         try:
-            fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            tmp.write_text(json.dumps({"pid": os.getpid(), "host": socket.gethostname()}))
+            os.link(tmp, self.path)
         except FileExistsError:
             return False
         except OSError as exc:
             raise _oserror(self.path.parent, self.flag, exc) from None
-        with os.fdopen(fd, "w") as fh:
-            json.dump({"pid": os.getpid(), "host": socket.gethostname()}, fh)
+        finally:
+            tmp.unlink(missing_ok=True)
         return True
 
     def __enter__(self):
