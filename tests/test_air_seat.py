@@ -88,6 +88,26 @@ def test_curve_is_the_pchip_of_the_knots_continued_along_its_end_slopes(setup):
         assert np.array_equal(np.array([rig(v) for v in x]), table(x))
 
 
+def test_knots_inside_straight_runs_cost_no_term_and_change_nothing():
+    from scipy.interpolate import PchipInterpolator
+    from tuner.models.curve_table import from_knots
+    # secants 300, 300 from -1 to -0.3 and 500, 500, 500 from 0.1 to 1: PCHIP's slope at a knot
+    # between two equal secants is that secant (at the end knots too), so [-1, -0.6], [0.2, 0.6] and
+    # [0.6, 1] are lines. No jump: at -1 (the first piece is the base line) and 0.6 (line to line)
+    x = np.array([-1.0, -0.6, -0.3, -0.1, 0.0, 0.1, 0.2, 0.6, 1.0])
+    f = np.array([-300.0, -180.0, -90.0, -40.0, 0.0, 80.0, 130.0, 330.0, 530.0])
+    table = from_knots(x, f, name="damper", x_unit="m/s", monotone="increasing")
+    assert list(table.starts) == [-0.6, -0.3, -0.1, 0.0, 0.1, 0.2]
+    p = PchipInterpolator(x, f)
+    grid = np.linspace(-1.5, 1.5, 3001)
+    end = np.clip(grid, x[0], x[-1])
+    ref = p(end) + p.derivative()(end) * (grid - end)
+    assert np.max(np.abs(table(grid) - ref)) < 1e-12 * np.ptp(f)
+    # a curve with no straight run keeps a term per interval
+    bent = from_knots(x, f + 40.0 * x ** 2, name="damper", x_unit="m/s", monotone="increasing")
+    assert len(bent.starts) == len(x) - 1
+
+
 def test_spring_polynomial_holds_table_times_ratio_over_the_travel(setup):
     link = setup.linkage
     hc, inv_half, _ = scissor.kinematic_polynomials(link)

@@ -193,7 +193,6 @@ def air_seat_terms(states, inputs, coef, constants, spring, damper, extra_force)
     r_s = poly6(z, rs0, rs1, rs2, rs3, rs4, rs5)
     r_d = poly6(z, rd0, rd1, rd2, rd3, rd4, rd5)
     inv_c = poly6(z, ic0, ic1, ic2, ic3, ic4, ic5)
-    tan = h * inv_L * inv_c
     c_air_v = c_air * r_s * v
     q_spring = a_spring * poly6(z, qs0, qs1, qs2, qs3, qs4, qs5) - c_air_v * r_s
     # the spring's force along its axis is an output only (the right-hand side never reads it, so
@@ -203,17 +202,26 @@ def air_seat_terms(states, inputs, coef, constants, spring, damper, extra_force)
     f_damper = b_damper * f_curve
     sat = min(max(v * friction_scale, -1.0), 1.0)
     zv = v * inv_stribeck
-    friction = ((piv_d + (piv_s - piv_d) / (1.0 + zv * zv)) * inv_L * inv_c + roller * tan) * sat
+    stribeck = 1.0 + zv * zv
+    ic2_ = inv_c * inv_c
+    m3 = m_arms * (1.0 / 3.0)
+    mass = m_f + m3 * ic2_
+    inv_c_sat = inv_c * sat
+    # Why this order: products of coefficients and constants alone, like m3 / L^2, are then computed
+    # once per step for all four stages (the compiler may not reassociate), and the right-hand side
+    # does the fewest operations it can: the kernel is bound by their throughput.
+    # (1/2) M'(h) h'^2 = m_arms h h'^2 / (3 L^2 c^4); friction on h without the pivot's static excess:
+    # the pivot's dynamic part (2 theta' = 2 h' / (L c)) and the rollers' (h' tan theta, tan = h / (L c))
+    rest = ((piv_d * inv_L + (roller * inv_L) * h) * inv_c_sat
+            + ((m3 * (inv_L * inv_L)) * (h * (ic2_ * ic2_))) * (v * v))
     stop = k_stop * (max(h_low - h, 0.0) - max(h - h_high, 0.0))
     f_cushion = k_c * u + c_c * w
-    ic2_ = inv_c * inv_c
-    mass = m_f + m_arms * ic2_ * (1.0 / 3.0)
-    half_dm = m_arms * tan * ic2_ * inv_c * inv_L * (1.0 / 3.0)       # (1/2) dM/dh = m_arms s / (3 L c^4)
-    # summed as a tree with the damper, the longest chain (v -> ratio -> curve), last: the kernel is
-    # bound by this chain's latency, not by the number of operations
+    # summed as a tree with the damper, the longest chain (v -> ratio -> curve), last
     q = ((((f_cushion - load) - (m_f + 0.5 * m_arms) * acc_b) + (q_spring + stop))
-         - ((friction + extra_force) + half_dm * v * v)) - f_curve * (b_damper * r_d)
-    h_dd = q / mass
+         - (rest + extra_force)) - f_curve * (b_damper * r_d)
+    # the pivot's static excess (piv_s - piv_d) / (1 + (h'/v_s)^2) / (L c) sat joins q over the
+    # division by the mass: one division instead of two
+    h_dd = (q * stribeck - ((piv_s - piv_d) * inv_L) * inv_c_sat) / (stribeck * mass)
     frame_acc = acc_b + h_dd
     seat_acc = -f_cushion * inv_m_p
     return v, h_dd, w, seat_acc - frame_acc, seat_acc, frame_acc, f_spring, f_damper

@@ -6,7 +6,7 @@ cubic), continued beyond the end knots along its end slopes (002 Sec. 5.2 extrap
 spring curve the same way). It is held in truncated-power form: with x_r = min(x, x_end),
 
     F(x) = f_0 + s_0 (x_r - x_0) + sum_k t_k^2 (a_k + b_k t_k) + s_end max(x - x_end, 0),
-    t_k = max(x_r - x_k, 0) over the interval starts x_0 .. x_{n-2},
+    t_k = max(x_r - x_k, 0) over the interval starts x_0 .. x_{n-2} (less those with no jump),
 
 exact for a C1 piecewise cubic: at each knot only the curvature and its rate jump (a_k, b_k). Why
 this form and not a table read: it has no per-set index, so the kernel's loop over sets stays
@@ -95,9 +95,16 @@ def from_knots(x, f, *, name: str, x_unit: str, source: str = "<memory>", monoto
     # the jump at x_k: interval k's coefficients minus interval k-1's re-expanded about x_k
     quad = c2 - np.concatenate([[0.0], c2[:-1] + 3.0 * c3[:-1] * np.diff(x)[:-1]])
     cubic = c3 - np.concatenate([[0.0], c3[:-1]])
+    # a knot inside a straight run (or where the curve is one cubic across it) has no jump: its
+    # coefficients are rounding residue. Its term is dropped when it moves the curve by less than
+    # 1e-13 of the force range anywhere (t <= x_end - x_k), which leaves the curve the same to
+    # rounding and saves the kernel a term: cost is linear in the terms (damper tables often end in
+    # straight high-speed runs; the bundled one has two such knots of ten)
+    reach = x[-1] - x[:-1]
+    keep = np.abs(quad) * reach ** 2 + np.abs(cubic) * reach ** 3 > 1e-13 * np.ptp(f)
     arr = np.ascontiguousarray
-    return CurveTable(name=name, x_unit=x_unit, knots_x=x, knots_f=f, knots_df=d, starts=arr(x[:-1]),
-                      quad=arr(quad), cubic=arr(cubic), ends=np.array([x[0], f[0], d[0], x[-1], d[-1]]),
+    return CurveTable(name=name, x_unit=x_unit, knots_x=x, knots_f=f, knots_df=d, starts=arr(x[:-1][keep]),
+                      quad=arr(quad[keep]), cubic=arr(cubic[keep]), ends=np.array([x[0], f[0], d[0], x[-1], d[-1]]),
                       source=source)
 
 
