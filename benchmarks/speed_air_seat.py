@@ -3,11 +3,12 @@ against real time (issue 12's targets: lumped <= 2x the 001 seat's cost per eval
 rig >= 20x real time on one core).
 
 Lumped: 100 sets near the defaults of each model, one 60 s / 200 Hz random record, one thread, each at
-its own step (001: 1.25 ms; air seat: tuner.models.air_seat.MAX_STEP_S), best of 7 runs alternated.
+its own step (001: 1.25 ms; air seat: tuner.models.air_seat.MAX_STEP_S); the median ratio of five
+rounds, each the best of 7 runs alternated.
 Rig: the bundled seat file on the bundled 30 s rig input, all terms and without friction.
 Writes OUT/speed_air_seat.{md,json} (OUT = --out, default results/).
 
-    python benchmarks/speed_air_seat.py [--out DIR]          (about 20 s)
+    python benchmarks/speed_air_seat.py [--out DIR]          (about 40 s)
 """
 from __future__ import annotations
 
@@ -24,7 +25,7 @@ from tuner.models.seat_simulator import simulate_seat
 from tuner.rig.run import run_rig
 
 
-def lumped(batch: int = 100, repeats: int = 7) -> dict:
+def lumped(batch: int = 100, repeats: int = 7, rounds: int = 5) -> dict:
     setup = air_seat.default_setup()
     rng = np.random.default_rng(1)
     acc = rng.standard_normal(60 * 200)
@@ -32,16 +33,23 @@ def lumped(batch: int = 100, repeats: int = 7) -> dict:
     ps = np.repeat(seat.parameter_matrix(), batch, 0) * rng.uniform(0.95, 1.05, (batch, len(seat.PARAMETER_NAMES)))
     runs = {"seat_001": lambda: simulate_seat(ps, acc, 200.0, threads=1),
             "air_seat": lambda: air_seat.simulate_air_seat(pa, acc, 200.0, setup=setup, threads=1)}
-    best = {}
     for f in runs.values():
         f()                                  # compile or load the kernels first
-    for _ in range(repeats):
-        for name, f in runs.items():
-            t0 = time.perf_counter()
-            f()
-            best[name] = min(best.get(name, np.inf), time.perf_counter() - t0)
-    per = {k: 1e3 * v / batch for k, v in best.items()}
-    return {"batch": batch, "ms_per_evaluation": per, "ratio": per["air_seat"] / per["seat_001"], "target_ratio": 2.0}
+    # why rounds: on a shared machine one best-of-7 ratio moves by +-5 %; the median of five rounds,
+    # each the best of 7 runs alternated between the two models, is what the target is checked on
+    per_round = []
+    for _ in range(rounds):
+        best = {}
+        for _ in range(repeats):
+            for name, f in runs.items():
+                t0 = time.perf_counter()
+                f()
+                best[name] = min(best.get(name, np.inf), time.perf_counter() - t0)
+        per_round.append({k: 1e3 * v / batch for k, v in best.items()})
+    ratios = [r["air_seat"] / r["seat_001"] for r in per_round]
+    mid = int(np.argsort(ratios)[len(ratios) // 2])
+    return {"batch": batch, "ms_per_evaluation": per_round[mid], "ratio": ratios[mid],
+            "ratio_per_round": ratios, "target_ratio": 2.0}
 
 
 def rig() -> dict:
@@ -59,7 +67,9 @@ def main(argv=None) -> int:
     lp, rg = res["lumped"], res["rig"]["cases"]
     lines = ["# 002 air seat: speed", "",
              f"Lumped, batch {lp['batch']}, one thread: 001 seat {lp['ms_per_evaluation']['seat_001']:.3f} ms, air seat "
-             f"{lp['ms_per_evaluation']['air_seat']:.3f} ms per evaluation: ratio {lp['ratio']:.2f} (target <= 2).", ""]
+             f"{lp['ms_per_evaluation']['air_seat']:.3f} ms per evaluation: ratio {lp['ratio']:.2f} (target <= 2), the median "
+             f"of {len(lp['ratio_per_round'])} rounds (each the best of 7 runs; the rounds gave "
+             f"{min(lp['ratio_per_round']):.2f}-{max(lp['ratio_per_round']):.2f}).", ""]
     lines += [f"Rig ({k}): {v['simulated_s']:g} s in {v['wall_s']:.2f} s, {v['real_time_factor']:.0f}x real time "
               "(target >= 20x)." for k, v in rg.items()]
     # what fails: the ratio above 2, or the rig slower than 20x real time with every term on
