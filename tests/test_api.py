@@ -159,6 +159,31 @@ def test_simulate_seat_takes_parameters_by_name_and_refuses_unknown_ones():
         tuner.simulate(recording=rec, effect="end_stp")
 
 
+def test_simulate_air_seat_by_name_from_the_seat_file():
+    from tuner.models import air_seat
+    table = tuner.parameters("air_seat")
+    setup = air_seat.default_setup()
+    defaults = dict(zip(table.parameter, table.default))
+    assert defaults["m_payload"] == setup.parameter_matrix()[0, 0]
+    fs = 200.0
+    t = np.arange(int(20 * fs)) / fs
+    base = 2.0 * np.sin(2 * np.pi * 1.5 * t)
+    soft = tuner.simulate("air_seat", base_acc=base, fs_hz=fs, params={"damper_scale": 0.5})
+    hard = tuner.simulate("air_seat", base_acc=base, fs_hz=fs, params={"damper_scale": 2.0},
+                          outputs=("seat_acc", "travel", "damper_force"))
+    direct = air_seat.simulate_air_seat(setup.parameter_matrix(damper_scale=2.0), base, fs,
+                                        outputs=("seat_acc",), setup=setup)
+    assert np.array_equal(hard["seat_acc"], direct.outputs["seat_acc"][0])
+    assert hard.units["damper_force"] == "N" and hard.params["damper_scale"] == 2.0
+    assert np.std(hard["travel"]) < np.std(soft["travel"])            # more damping, less travel
+    with pytest.raises(TunerInputError, match="did you mean 'k_cushion'"):
+        tuner.simulate("air_seat", base_acc=base, fs_hz=fs, params={"k_cushon": 1e5})
+    with pytest.raises(TunerInputError, match="air seat"):
+        tuner.simulate("seat", base_acc=base, fs_hz=fs, seat=air_seat.DEFAULT_SEAT)
+    with pytest.raises(TunerInputError, match="diagnose"):
+        tuner.simulate("air_seat", base_acc=base, fs_hz=fs, effect="end_stop")
+
+
 def test_simulated_quarter_car_has_the_linear_frequency_response():
     from tuner.models import quarter_car as qc
     fs, f, amp = 1000.0, 1.5, 0.01

@@ -99,9 +99,15 @@ def parameters(model: str = "seat"):
     elif model == "quarter_car":
         from .models import quarter_car
         rows = [(p.name, p.unit, p.default, p.description) for p in quarter_car.QUARTER_CAR_PARAMETERS]
+    elif model == "air_seat":
+        # the bundled seat file's values (tuner/datasets/air_seat/seat.toml), which override the generic defaults
+        from .models import air_seat
+        merged = dict(zip(air_seat.PARAMETER_NAMES, air_seat.default_setup().parameter_matrix()[0]))
+        rows = [(p.name, p.unit, float(merged[p.name]), p.description) for p in air_seat.AIR_SEAT_PARAMETERS]
     else:
         raise TunerInputError(f"unknown model {model!r}", where="model",
-                              fix=f"{_suggest(model, ('seat', 'quarter_car'))}use 'seat' or 'quarter_car'")
+                              fix=f"{_suggest(model, ('seat', 'quarter_car', 'air_seat'))}"
+                                  "use 'seat', 'quarter_car' or 'air_seat'")
     return pd.DataFrame(rows, columns=["parameter", "unit", "default", "description"])
 
 
@@ -237,7 +243,7 @@ def _by_name(values, known, kind):
 
 def simulate(model: str = "seat", *, recording=None, params: dict | None = None, outputs=None,
              effect: str | None = None, effect_params: dict | None = None, base_acc=None,
-             fs_hz: float | None = None, road=None, duration_s: float | None = None) -> Simulation:
+             fs_hz: float | None = None, road=None, duration_s: float | None = None, seat=None) -> Simulation:
     """Simulate one parameter set of ``model``, parameters by name in SI (the others at their defaults).
 
     model "seat" (001, ``tuner.parameters("seat")``) or "seat_linear", driven by a recording's base
@@ -246,8 +252,13 @@ def simulate(model: str = "seat", *, recording=None, params: dict | None = None,
     otherwise); then params use the effects' baseline names (K_b, the bushings' series stiffness, in
     place of K_b1, K_b2). model "quarter_car" (003): ``road`` (an object with ``sample(t)``, e.g.
     ``tuner.models.quarter_car.HarmonicRoad``) for ``duration_s`` [s], sampled at ``fs_hz`` [Hz].
+    model "air_seat" (002): the seat file ``seat`` (the format ``tuner rig`` reads; default the
+    bundled example), driven like the seat, params by ``tuner.parameters("air_seat")`` names.
     outputs: names to return (default: the model's main ones).
     """
+    if seat is not None and model != "air_seat":
+        raise TunerInputError("seat= is a seat file of the 002 air seat", where="seat",
+                              fix="give model='air_seat' with it, or leave seat= out")
     if model == "quarter_car":
         from .models import quarter_car as qc
         if road is None or fs_hz is None or duration_s is None:
@@ -259,10 +270,10 @@ def simulate(model: str = "seat", *, recording=None, params: dict | None = None,
         full = dict(zip(qc.PARAMETER_NAMES, map(float, r.params[0])))
         return Simulation("quarter_car", full, r.time, {}, {k: v[0] for k, v in r.outputs.items()},
                           dict(qc.OUTPUTS), not bool(r.unstable[0]), r)
-    if model not in ("seat", "seat_linear"):
+    if model not in ("seat", "seat_linear", "air_seat"):
         raise TunerInputError(f"unknown model {model!r}", where="model",
-                              fix=f"{_suggest(model, ('seat', 'seat_linear', 'quarter_car'))}"
-                                  "use 'seat', 'seat_linear' or 'quarter_car'")
+                              fix=f"{_suggest(model, ('seat', 'seat_linear', 'quarter_car', 'air_seat'))}"
+                                  "use 'seat', 'seat_linear', 'quarter_car' or 'air_seat'")
     if recording is not None:
         rec = _recordings(recording, require=(), duration_s=duration_s, where="recording")[0]
         base, fs = rec.base_acc, rec.fs_hz
@@ -272,6 +283,8 @@ def simulate(model: str = "seat", *, recording=None, params: dict | None = None,
         raise TunerInputError("no input to drive the seat", where="simulate",
                               fix="give recording= (a path or Recording), or base_acc= [m/s^2] and fs_hz= [Hz]")
     units = {"base_acc": "m/s^2"}
+    if model == "air_seat":
+        return _simulate_air_seat(seat, params, outputs, effect, base, fs, units)
     if effect is None and model == "seat":
         from .models import seat
         from .models.seat_simulator import simulate_seat
@@ -308,6 +321,25 @@ def simulate(model: str = "seat", *, recording=None, params: dict | None = None,
         units.update({k: OUTPUTS[k] for k in outputs})
     return Simulation(model if effect is None else f"{model}+{effect}", full, r.time, {"base_acc": base},
                       {k: v[0] for k, v in r.outputs.items()}, units, not bool(r.unstable[0]), r)
+
+
+def _simulate_air_seat(seat, params, outputs, effect, base, fs, units) -> Simulation:
+    from .models import air_seat
+    if effect is not None:
+        raise TunerInputError("effects are added to the air seat by the diagnosis, not by simulate", where="effect",
+                              fix="leave effect= out, or run `tuner diagnose --model air_seat`")
+    setup = air_seat.load_setup(seat) if seat is not None else air_seat.default_setup()
+    values = _by_name(params, air_seat.PARAMETER_NAMES, "air_seat")
+    outputs = tuple(outputs or ("seat_acc", "travel"))
+    unknown = [o for o in outputs if o not in air_seat.OUTPUTS]
+    if unknown:
+        raise TunerInputError(f"unknown air-seat output {unknown[0]!r}", where="outputs",
+                              fix=f"the air seat's outputs are {', '.join(air_seat.OUTPUTS)}")
+    r = air_seat.simulate_air_seat(setup.parameter_matrix(values), base, fs, outputs=outputs, setup=setup)
+    full = dict(zip(air_seat.PARAMETER_NAMES, map(float, r.params[0])))
+    units.update({k: air_seat.OUTPUTS[k] for k in outputs})
+    return Simulation("air_seat", full, r.time, {"base_acc": base}, {k: v[0] for k, v in r.outputs.items()},
+                      units, not bool(r.unstable[0]), r)
 
 
 # ------------------------------------------------------------------------------------ metrics
