@@ -81,6 +81,20 @@ def test_friction_in_the_rig_matches_the_lumped_friction_at_moderate_amplitude(s
     assert np.std(rig.seat_acc) == pytest.approx(np.std(lumped["seat_acc"][0]), rel=0.03)
 
 
+def test_a_run_newton_cannot_take_at_the_files_step_is_repeated_at_a_finer_one(setup):
+    """Four times Table 5.1's pivot friction: the modified Newton fails at 2.5 ms. The rig repeats
+    the run from rest at 1.25 ms and says so; that run is the one asked for at 1.25 ms bit for bit,
+    on the record's time grid."""
+    acc = _random_base(1.0, 10.0, seed=1)
+    stiff = {"mu_static": 0.32, "mu_dynamic": 0.19}
+    retried = build_and_run(setup, stiff, acc, FS_HZ, step_s=0.0025)
+    direct = build_and_run(setup, stiff, acc, FS_HZ, step_s=0.00125)
+    assert retried.refinement == 2 and retried.step_s == pytest.approx(0.00125)
+    assert direct.refinement == 1
+    assert np.array_equal(retried.seat_acc, direct.seat_acc) and len(retried.time) == len(acc)
+    assert np.max(np.abs(retried.travel)) > 1e-3
+
+
 def _tuner(*args):
     return subprocess.run([sys.executable, "-m", "tuner.cli", *map(str, args)], capture_output=True, text=True)
 

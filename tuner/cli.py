@@ -484,6 +484,9 @@ def _rig(args):
                                                 "units: time s, base_acc m/s^2, seat_acc m/s^2 (payload), travel m"])
     print(f"wrote {args.out}: {rec.duration_s:g} s simulated in {result.wall_s:.2f} s "
           f"({rec.duration_s / result.wall_s:.0f}x real time); terms: {', '.join(terms) or 'none'}")
+    if result.refinement > 1:
+        print(f"note: Newton did not converge at the file's step ({1e3 * result.step_s * result.refinement:g} ms); "
+              f"the run was repeated from rest at {1e3 * result.step_s:g} ms")
     return 0
 
 

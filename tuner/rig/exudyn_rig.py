@@ -33,6 +33,8 @@ damper on the frame vertically with the design motion ratios, for the large-ampl
 """
 from __future__ import annotations
 
+import contextlib
+import io
 import math
 from dataclasses import dataclass
 
@@ -50,7 +52,12 @@ class RigResult:
     seat_acc: np.ndarray       # payload absolute vertical acceleration [m/s^2]
     frame_acc: np.ndarray      # top frame absolute vertical acceleration [m/s^2]
     travel: np.ndarray         # frame minus base, from static [m]
-    wall_s: float              # wall-clock time of the dynamic solve [s]
+    wall_s: float              # wall-clock time of the dynamic solve [s], every attempt
+    step_s: float = 0.0        # the time step that integrated the run [s]
+    refinement: int = 1        # the file's step divided by this when Newton failed at it (``build_and_run``)
+
+
+RETRY_REFINEMENTS = (1, 2, 4)     # the step divided by these in turn when Newton fails (``build_and_run``)
 
 
 def base_motion(base_acc: np.ndarray, fs_hz: float):
@@ -320,12 +327,30 @@ def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float,
     sim.show.statistics = False
     sim.show.computationTime = False
     mbs.SetPreStepUserFunction(drive)
+    # Why retries at a finer step and not Exudyn's adaptive step: an adaptive step leaves the
+    # sensors' samples off the record's time grid (by up to a quarter sample, measured), while a step
+    # that divides the sample interval keeps every sample on it. Stiff friction or stops can make the
+    # modified Newton fail at the file's step; the run is then repeated from rest at half and a
+    # quarter of it, and the result says which step it took.
     t0 = _time.perf_counter()
-    ok = exu.SolveDynamic(mbs, sim, showHints=False, showCausingItems=False)
+    ok, refine = False, 1
+    for refine in RETRY_REFINEMENTS:
+        sim.timeIntegration.numberOfSteps = (n_t - 1) * n_sub * refine
+        mbs.systemData.SetODE2Coordinates(q, exu.ConfigurationType.Initial)
+        mbs.systemData.SetODE2Coordinates_t(np.zeros(len(q)), exu.ConfigurationType.Initial)
+        try:
+            with contextlib.redirect_stdout(io.StringIO()):      # its failure banner: we say it ourselves
+                ok = exu.SolveDynamic(mbs, sim, showHints=False, showCausingItems=False)
+        except Exception:             # Exudyn raises its SolverError when Newton gives up
+            ok = False
+        if ok:
+            break
     wall = _time.perf_counter() - t0
     if not ok:
-        raise TunerInputError("the rig's time integration failed (Newton did not converge)", source=source,
-                              fix="lower [rig] step_s or check the curves for jumps")
+        raise TunerInputError(f"the rig's time integration failed: Newton did not converge even at 1/{refine} "
+                              f"of the step ({dt / n_sub:g} s)", source=source,
+                              fix="lower [rig] step_s, or check the curves for jumps and the friction and stop "
+                                  "stiffness for values far beyond the seat's")
     seat = mbs.GetSensorStoredData(s_seat)
     frame = mbs.GetSensorStoredData(s_frame)
     fz = mbs.GetSensorStoredData(s_frame_z)
@@ -333,4 +358,5 @@ def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float,
     m = min(n_t, len(seat))
     travel = (fz[:m, 2] - bz[:m, 2])
     travel = travel - travel[0]
-    return RigResult(time=np.arange(m) * dt, seat_acc=seat[:m, 2], frame_acc=frame[:m, 2], travel=travel, wall_s=wall)
+    return RigResult(time=np.arange(m) * dt, seat_acc=seat[:m, 2], frame_acc=frame[:m, 2], travel=travel, wall_s=wall,
+                     step_s=dt / (n_sub * refine), refinement=refine)
