@@ -223,6 +223,11 @@ def test_solution_keeps_every_evaluated_point(tmp_path):
     assert best.model_params["m"] == 65.0 and best.model_params["C_1"] == best.params["C_1"]
     files = best.write(tmp_path)
     assert (tmp_path / "result.json").is_file() and files
+    first = (tmp_path / "result.json").read_text()
+    with pytest.raises(TunerInputError, match="finished result"):
+        best.write(tmp_path)                                   # not over a finished result unasked
+    assert (tmp_path / "result.json").read_text() == first
+    assert best.write(tmp_path, force=True)
 
 
 def test_one_seed_gives_the_same_answer_on_one_or_two_workers():

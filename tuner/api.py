@@ -448,9 +448,18 @@ class Solution:
         ident = self.identifiability.to_frame().drop(columns=["unit", "value"])
         return frame.merge(ident, on="parameter", how="left")
 
-    def write(self, out_dir) -> dict:
-        """result.json, summary.md and figures into ``out_dir`` (``tuner.runs.write_outputs``)."""
-        from .runs import write_outputs
+    def write(self, out_dir, *, force: bool = False) -> dict:
+        """result.json, summary.md and figures into ``out_dir`` (``tuner.runs.write_outputs``), judged
+        first as the command line judges ``--out``: a folder that holds a finished result is refused
+        without ``force``, and no file the problem reads is ever written over."""
+        from .io.outputs import check_dir
+        from .report import problem_records
+        from .runs import OPTIONAL_OUTPUTS, write_outputs
+        source = getattr(self.problem, "source", None)
+        inputs = ([Path(source)] if source and source != "<memory>" else []) + [
+            Path(r.source) for r in problem_records(self.problem) if r.source and r.source != "<memory>"]
+        names = ("result.json", "summary.md", "evaluations.csv", "convergence.png") + OPTIONAL_OUTPUTS
+        check_dir(out_dir, inputs=inputs, flag="out_dir", force=force, names=names)
         return write_outputs(self.problem, self.result, out_dir, identifiability=self.identifiability)
 
 
