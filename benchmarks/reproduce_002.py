@@ -47,7 +47,7 @@ DWELL_HZ = (1.0, 5.0, 8.0)
 DWELL_AMPLITUDE_M = 0.0127          # 002 Table 4.2: sine inputs of 0.0127 m
 DWELL_S, RAMP_S, SETTLE_S = 16.0, 2.0, 6.0
 RANDOM_S = 60.0
-PIVOT_FRICTION = {"mu_static": 0.24, "mu_dynamic": 0.15}     # 3x 002 Table 5.1 (4x: the rig's Newton fails at its 2.5 ms step)
+PIVOT_FRICTION = {"mu_static": 0.24, "mu_dynamic": 0.15}     # 3x 002 Table 5.1
 SEGMENT_S = 10.0
 FIT_OBJECTIVE = {"name": "transmissibility", "f_lo_hz": 0.5, "f_hi_hz": 10.0, "min_coherence": 0.8,
                  "segment_s": SEGMENT_S}
@@ -152,7 +152,7 @@ def case(rig, base, label, setup, fit: bool) -> dict:
 
 
 # the diagnosis: 2 train + 2 holdout random records, seeds DIAGNOSE_SEEDS, white sensor noise [rms]
-DIAGNOSE_SEEDS = (502, 503, 504, 505)      # 501: the rig's Newton fails with the raised friction (its step is fixed)
+DIAGNOSE_SEEDS = (501, 502, 503, 504)
 DIAGNOSE_S = 40.0
 SENSOR_NOISE = {"base_acc": 0.01, "seat_acc": 0.02, "travel": 2e-5}     # m/s^2, m/s^2, m
 
