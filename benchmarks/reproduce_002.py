@@ -308,6 +308,10 @@ def diagnosis_section(diagnoses, extra) -> list:
     lines += common.markdown_table(["rig", "friction in the rig", "baseline gap / noise", "verdict",
                                     "ladder (shrink of the gap)", "ambiguous with", "time"], rows) + [""]
     raised, control = diagnoses
+    rivals = [a["effect"] if isinstance(a, dict) else str(a) for a in raised["ambiguous_with"]]
+    # friction with or without a static excess: the same physics, which these records may not separate
+    ambiguity = (f" These records cannot tell it apart from {', '.join(f'`{r}`' for r in rivals)}; the "
+                 "diagnosis proposes the dwell predicted to separate them (below)." if rivals else "")
     if raised["effects"]:
         first = raised["effects"][0]
         fitted = ", ".join(f"{k} {v['value']:.3g} {v['unit']}" if isinstance(v, dict) else f"{k} {v:.3g}"
@@ -316,7 +320,7 @@ def diagnosis_section(diagnoses, extra) -> list:
                   f"noise) on `{first['effect']}` ({fitted}; the raised pivot adds {extra['dynamic']:.2g} N dynamic, "
                   f"{extra['static']:.2g} N static friction on the travel at the static height, by the lumped model's "
                   "own reflection of a pivot's torque), which shrinks it by "
-                  f"{first['shrink_pct']:.0f} %. {raised['where']} On the control records, whose rig has the friction "
+                  f"{first['shrink_pct']:.0f} %.{ambiguity} {raised['where']} On the control records, whose rig has the friction "
                   f"the lumped model has, the verdict is `{control['verdict']}` ({control['gap_over_noise']:.1f}x the "
                   "noise). The diagnosis found from the records alone the term cases A-D found by switching it in "
                   "the rig; what it cannot say is where on the linkage the friction sits (a force on the travel "
