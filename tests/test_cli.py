@@ -92,6 +92,27 @@ def test_simulate_writes_a_recording(tmp_path):
     assert r.returncode == 2 and "unknown seat parameter" in r.stderr
 
 
+def test_simulate_the_air_seat_as_the_api_does(tmp_path):
+    import numpy as np
+    import tuner as api
+    from tuner.io.load import load_recording
+    from tuner.models import air_seat
+    rig = Path(air_seat.DEFAULT_SEAT).parent / "rig_random_0p5_8hz.csv"
+    out = tmp_path / "air.csv"
+    r = tuner("simulate", rig, "--model", "air_seat", "--set", "damper_scale=1.5", "--out", out)
+    assert r.returncode == 0, r.stderr
+    written = load_recording(out)
+    sim = api.simulate("air_seat", recording=rig, params={"damper_scale": 1.5})
+    assert np.allclose(written.seat_acc, sim["seat_acc"], rtol=1e-9, atol=1e-9)       # the CSV's digits
+    for args, words in ((("--set", "k_cushion=1"), "outside its physical range"),
+                        (("--set", "k_cushon=1e5"), "unknown air-seat parameter"),
+                        (("--seat", air_seat.DEFAULT_SEAT, "--model", "seat"), "--model air_seat")):
+        r = tuner("simulate", rig, "--model", "air_seat", *args, "--out", tmp_path / "x.csv") if "--model" not in args \
+            else tuner("simulate", rig, *args, "--out", tmp_path / "x.csv")
+        assert r.returncode == 2 and words in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert not (tmp_path / "x.csv").exists()
+
+
 def test_diagnose_on_bundled_story_writes_the_report(tmp_path):
     """001's story on short segments: identify on highway, hold out gravel (bundled data have no effect)."""
     from tuner.io.load import load_recording

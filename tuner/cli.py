@@ -133,6 +133,10 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("simulate", help="simulate the seat on a recording's base acceleration")
     p.add_argument("recording", type=Path)
     p.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE", help="seat parameters in SI, e.g. C_1=891.8")
+    p.add_argument("--model", choices=("seat", "air_seat"), default="seat",
+                   help="the 001 seat (default) or the 002 air seat (parameters: tuner.parameters('air_seat'))")
+    p.add_argument("--seat", type=Path, default=None, metavar="SEAT.toml",
+                   help="with --model air_seat: your seat file (the format `tuner rig` reads; default the bundled one)")
     p.add_argument("--out", type=Path, required=True, help="CSV to write (time, base_acc, seat_acc, travel)")
     _map_flag(p)
     _force_flag(p)
@@ -339,6 +343,50 @@ def _warm_start(path: Path, problem):
 MIN_SIMULATE_S = 1.0     # shorter records give NaN spectra and a meaningless weighted RMS
 
 
+def _set_values(items) -> dict:
+    values = {}
+    for item in items:
+        name, _, val = item.partition("=")
+        try:
+            values[name] = float(val)
+        except ValueError:
+            raise TunerInputError(f"--set {item!r} is not NAME=NUMBER", fix="write e.g. --set C_1=891.8") from None
+    return values
+
+
+def _simulate_air_seat(args):
+    import numpy as np
+    from .io.load import load_recording
+    from .io.recording import Recording
+    from .io.save import save_recording_csv
+    from .models import air_seat
+    from .rig.hardpoints import read_seat
+
+    values = _set_values(args.set)
+    for name, value in values.items():
+        p = air_seat.PARAMETERS_BY_NAME.get(name)
+        if p is None:
+            raise TunerInputError(f"unknown air-seat parameter {name!r}", where="--set",
+                                  fix=f"the air seat has {', '.join(air_seat.PARAMETER_NAMES)}")
+        if not p.lower <= value <= p.upper:
+            raise TunerInputError(f"{name} = {value:g} {p.unit} is outside its physical range", where="--set",
+                                  fix=f"give {name} a value in [{p.lower:g}, {p.upper:g}] {p.unit}")
+    setup = read_seat(args.seat) if args.seat else air_seat.default_setup()
+    rec = load_recording(args.recording, recording_map=args.map, min_duration_s=MIN_SIMULATE_S)
+    _say_read_as([rec])
+    r = air_seat.simulate_air_seat(setup.parameter_matrix(values), rec.base_acc, rec.fs_hz, setup=setup)
+    if r.unstable[0]:
+        raise TunerInputError("these parameters cannot be integrated stably, or the spring cannot carry the load "
+                              "between the stops", where="--set",
+                              fix="check spring_scale against the masses, and the friction and stop stiffness")
+    out = Recording(rec.time, rec.base_acc, r["seat_acc"][0], r["travel"][0], source=str(args.out))
+    save_recording_csv(out, args.out, comments=[f"SYNTHETIC: tuner simulate --model air_seat ({setup.source}) "
+                                                f"driven by {rec.source}"])
+    print(f"simulated {rec.name} on the air seat: seat RMS {np.sqrt(np.mean(out.seat_acc ** 2)):.4f} m/s^2, "
+          f"travel std {1e3 * np.std(out.travel):.2f} mm -> {args.out}")
+    return 0
+
+
 def _simulate(args):
     import numpy as np
     from .io.load import load_recording
@@ -348,17 +396,18 @@ def _simulate(args):
     from .models.seat_simulator import simulate_seat
 
     from .io.outputs import check_file
-    check_file(args.out, inputs=[args.recording] + ([args.map] if args.map else []), flag="--out", force=args.force)
+    inputs = [args.recording] + ([args.map] if args.map else []) + ([args.seat] if args.seat else [])
+    check_file(args.out, inputs=inputs, flag="--out", force=args.force)
+    if args.seat is not None and args.model != "air_seat":
+        raise TunerInputError("--seat is a seat file of the 002 air seat", where="--seat",
+                              fix="add --model air_seat, or leave --seat out")
+    if args.model == "air_seat":
+        return _simulate_air_seat(args)
     from .problems import physical
-    values = {}
-    for item in args.set:
-        name, _, val = item.partition("=")
-        try:
-            values[name] = float(val)
-        except ValueError:
-            raise TunerInputError(f"--set {item!r} is not NAME=NUMBER", fix="write e.g. --set C_1=891.8") from None
+    values = _set_values(args.set)
+    for name in values:
         if name not in seat.PARAMETERS_BY_NAME:
-            raise TunerInputError(f"unknown seat parameter {name!r} in --set {item!r}", where="--set",
+            raise TunerInputError(f"unknown seat parameter {name!r} in --set {name}={values[name]:g}", where="--set",
                                   fix=f"the seat model has {', '.join(seat.PARAMETER_NAMES)}")
         why = physical.parameter_problem(name, values[name])
         if why:
