@@ -91,3 +91,31 @@ def test_refusals():
     bad = draws_from_covariance(["nope"], [1.0], [[0.1]], 5)
     with pytest.raises(TunerInputError, match="no parameter 'nope'"):
         robust_design(Toy(), [[0.5]], bad)
+
+
+def test_plot_of_a_two_parameter_grid_draws_one_monotone_line_per_second_value():
+    import matplotlib
+    matplotlib.use("Agg")
+
+    @dataclass(frozen=True)
+    class Toy2(Toy):
+        free: tuple = (FreeParameter("x", 0.5, 0.0, 2.0, "-"), FreeParameter("y", 0.0, -1.0, 1.0, "-"))
+
+        def evaluate(self, X, backend=None):
+            X = np.atleast_2d(X)
+            ev = Toy.evaluate(self, X)                # reads x and theta by name
+            return Evaluation(F=ev.F + X[:, [p.name for p in self.free].index("y")] ** 2, G=ev.G, failed=ev.failed)
+
+    draws = draws_from_covariance(["theta"], [1.0], [[S ** 2]], 200, seed=0)
+    xs, ys = np.meshgrid(np.linspace(0.3, 1.2, 10), [-0.5, 0.0, 0.5])
+    res = robust_design(Toy2(), np.column_stack([xs.ravel(), ys.ravel()]), draws)
+    ax = res.plot()
+    expected_lines = [ln for ln in ax.get_lines() if ln.get_label().startswith("expected")]
+    assert len(expected_lines) == 3                                   # one per value of y
+    for ln in expected_lines:
+        assert np.all(np.diff(ln.get_xdata()) > 0)                    # no sawtooth
+        y = float(ln.get_label().split("y = ")[1].split()[0])
+        np.testing.assert_allclose(ln.get_ydata() - y ** 2,          # each line is its own y's curve
+                                   res.expected[res.designs[:, 1] == y] - y ** 2)
+    many = robust_design(Toy2(), np.column_stack([np.linspace(0.3, 1.2, 12), np.linspace(-0.5, 0.5, 12)]), draws)
+    assert not [ln for ln in many.plot(max_lines=6).get_lines() if ln.get_label().startswith("expected (")]

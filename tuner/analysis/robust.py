@@ -167,18 +167,35 @@ class RobustResult:
                 + ("; it is also the robust optimum." if same else
                    f"; the robust optimum (best {self.criterion.replace('_', ' ')}) {txt(s['robust_optimum'])}."))
 
-    def plot(self, ax=None):
-        """Expected objective and 90 % band per design (against the first design parameter)."""
+    def plot(self, ax=None, max_lines: int = 6):
+        """Expected objective and 90 % band per design against the first design parameter: one line per
+        value of the other design parameters (up to ``max_lines``; more are drawn as points with their
+        band as error bars). Why: designs on a grid of two parameters, sorted by the first alone, would
+        join points of different second values into a sawtooth."""
         import matplotlib.pyplot as plt
         if ax is None:
             _, ax = plt.subplots(figsize=(5.5, 3.8))
-        order = np.argsort(self.designs[:, 0])
-        x = self.designs[order, 0]
-        ax.fill_between(x, self.band[order, 0], self.band[order, 1], alpha=0.25, label="90 % band")
-        ax.plot(x, self.expected[order], label="expected")
-        ax.plot(x, self.nominal[order], "--", label="nominal parameters")
+        others = self.designs[:, 1:]
+        keys, group = np.unique(others, axis=0, return_inverse=True) if others.shape[1] else (np.zeros((1, 0)), None)
+        group = np.zeros(len(self.designs), int) if group is None else np.ravel(group)
+        if len(keys) <= max_lines:
+            for g, key in enumerate(keys):
+                rows = np.flatnonzero(group == g)
+                rows = rows[np.argsort(self.designs[rows, 0])]
+                x = self.designs[rows, 0]
+                tag = ", ".join(f"{n} = {v:.4g} {u}" for n, u, v in zip(self.names[1:], self.units[1:], key))
+                line, = ax.plot(x, self.expected[rows], label="expected" + (f" ({tag})" if tag else ""))
+                ax.fill_between(x, self.band[rows, 0], self.band[rows, 1], alpha=0.2, color=line.get_color(),
+                                label="90 % band" if g == 0 else None)
+                ax.plot(x, self.nominal[rows], "--", color=line.get_color(),
+                        label="nominal parameters" if g == 0 else None)
+        else:
+            x = self.designs[:, 0]
+            err = np.abs(np.vstack([self.expected - self.band[:, 0], self.band[:, 1] - self.expected]))
+            ax.errorbar(x, self.expected, yerr=err, fmt=".", alpha=0.6,
+                        label=f"expected and 90 % band ({len(keys)} values of {', '.join(self.names[1:])})")
         for i, mk, lab in ((self.nominal_optimum, "s", "nominal optimum"), (self.robust_optimum, "*", "robust optimum")):
-            ax.plot(self.designs[i, 0], self.expected[i], mk, ms=10, label=lab)
+            ax.plot(self.designs[i, 0], self.expected[i], mk, ms=10, color="k", label=lab)
         ax.set_xlabel(f"{self.names[0]} [{self.units[0]}]")
         ax.set_ylabel(f"{self.objective} [{self.objective_unit}]")
         ax.legend()
