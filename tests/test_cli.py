@@ -154,6 +154,20 @@ def test_sensitivity_command_writes_table5_layout(tmp_path):
     doc = json.loads((tmp_path / "sensitivity.json").read_text())
     assert "K_s1" in (tmp_path / "sensitivity.md").read_text()
     assert (tmp_path / "sensitivity.png").stat().st_size > 0 and doc
+    assert not (tmp_path / ".tuner.lock").exists()                 # released after the run
+
+
+def test_sensitivity_refuses_a_folder_another_run_holds(tmp_path):
+    import os
+    import socket
+    out = tmp_path / "busy"
+    out.mkdir()
+    # this test's own process is alive: the lock is held
+    (out / ".tuner.lock").write_text(json.dumps({"pid": os.getpid(), "host": socket.gethostname()}))
+    r = tuner("sensitivity", ROOT / "problems" / "c1c2_match.toml", "--records", DATA / "highway_85kmh.csv",
+              "--out", out)
+    assert r.returncode == 2 and "another tuner run" in r.stderr and "Traceback" not in r.stderr
+    assert sorted(p.name for p in out.iterdir()) == [".tuner.lock"]
 
 
 def test_warm_start_from_a_ga_result_polishes_it(tmp_path):

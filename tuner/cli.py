@@ -546,7 +546,7 @@ def _sensitivity(args):
     from .problems.definition import load_problem
     from .io.atomic import atomic_write_text
 
-    from .io.outputs import check_dir
+    from .io.outputs import RunLock, check_dir
     from .report import problem_records as report_records
     problem = load_problem(args.problem, recording_map=args.map)
     from .problems.definition import MIN_RECORD_S
@@ -557,15 +557,20 @@ def _sensitivity(args):
         refuse_unphysical_recording(rec)
     _say_read_as(records)
     inputs = [args.problem] + [Path(r.source) for r in records] + ([args.map] if args.map else [])
-    check_dir(args.out, inputs=inputs, force=args.force, finished="sensitivity.json",
-              names=("sensitivity.md", "sensitivity.json", "sensitivity.png"))
+    def judge():
+        check_dir(args.out, inputs=inputs, force=args.force, finished="sensitivity.json",
+                  names=("sensitivity.md", "sensitivity.json", "sensitivity.png"))
+
+    judge()
     params = problem.as_dict(problem.x0)
-    res = sensitivity(params, records, weighting=args.weighting)
-    print(res.to_markdown())        # before writing: a failing disk cannot lose the answer
-    atomic_write_text(args.out / "sensitivity.md", res.to_markdown())
-    res.plot(args.out / "sensitivity.png")
-    atomic_write_text(args.out / "sensitivity.json", json.dumps({**res.to_dict(), "records": read_as_list(records)},
-                                                                indent=2))
+    with RunLock(args.out):
+        judge()        # again under the lock: another run may have finished into the folder meanwhile
+        res = sensitivity(params, records, weighting=args.weighting)
+        print(res.to_markdown())        # before writing: a failing disk cannot lose the answer
+        atomic_write_text(args.out / "sensitivity.md", res.to_markdown())
+        res.plot(args.out / "sensitivity.png")
+        atomic_write_text(args.out / "sensitivity.json", json.dumps({**res.to_dict(), "records": read_as_list(records)},
+                                                                    indent=2))
     print(f"wrote {args.out}/sensitivity.md, sensitivity.json, sensitivity.png")
     return 0
 
