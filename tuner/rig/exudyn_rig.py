@@ -308,15 +308,12 @@ def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float,
                               f"{link.stops_h[0]:g}-{link.stops_h[1]:g} m): the air spring does not carry the payload "
                               "inside the travel", source=source, where="key parameters.spring_scale",
                               fix="raise spring_scale (charging pressure) or lower m_payload so the seat floats between the stops")
-    mbs.systemData.SetODE2Coordinates(q, exu.ConfigurationType.Initial)
-    mbs.systemData.SetODE2Coordinates_t(np.zeros(len(q)), exu.ConfigurationType.Initial)
 
     sim = exu.SimulationSettings()
     sim.solution.file.write = False
     sim.solution.sensors.writePeriod = dt
     sim.timeIntegration.endTime = (n_t - 1) * dt
     n_sub = max(1, int(round(dt / step_s)))
-    sim.timeIntegration.numberOfSteps = (n_t - 1) * n_sub
     sim.timeIntegration.verboseMode = 0
     sim.timeIntegration.generalizedAlpha.spectralRadius = 0.9
     sim.timeIntegration.generalizedAlpha.computeInitialAccelerations = True
@@ -341,7 +338,7 @@ def build_and_run(setup, params: dict, base_acc, fs_hz: float, *, step_s: float,
         try:
             with contextlib.redirect_stdout(io.StringIO()):      # its failure banner: we say it ourselves
                 ok = exu.SolveDynamic(mbs, sim, showHints=False, showCausingItems=False)
-        except Exception:             # Exudyn raises its SolverError when Newton gives up
+        except exu.SolverError:       # how Exudyn reports that Newton gave up (other errors are not retried)
             ok = False
         if ok:
             break
