@@ -230,6 +230,7 @@ def _edit(path: Path, old: str, new: str):
      ["spring.lower_body", "did you mean 'base'"]),
     ("seat.toml", "highest_height_m = 0.167", "highest_height_m = 0.39", ["stops.highest_height_m", "locks"]),
     ("seat.toml", "mu_static = 0.08", "mu_statc = 0.08", ["parameters.mu_statc", "did you mean 'mu_static'"]),
+    ("seat.toml", "mu_static = 0.08", "mu_static = 0.32", ["parameters.mu_static", "outside its physical range [0, 0.3]"]),
     ("spring_curve.csv", "0.130,1157.9", "0.130,1457.9", ["spring_curve.csv", "strictly decreasing", "rows"]),
     ("spring_curve.csv", "0.130,1157.9\n0.140", "0.150,1157.9\n0.140", ["not strictly increasing", "sort the rows"]),
     ("damper_curve.csv", "0.00,0.0", "0.00,20.0", ["zero force at zero velocity"]),

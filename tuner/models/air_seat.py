@@ -65,6 +65,13 @@ class Parameter:
     upper: float
     description: str
 
+    def outside(self, value: float) -> str:
+        """Why ``value`` [SI] is refused ("" when it lies in the physical range)."""
+        if self.lower <= value <= self.upper:
+            return ""
+        return (f"{self.name} = {value:g} {self.unit} is outside its physical range "
+                f"[{self.lower:g}, {self.upper:g}] {self.unit}")
+
 
 # Defaults are overridden by the seat file (tuner/datasets/air_seat/seat.toml says where each comes from).
 AIR_SEAT_PARAMETERS: tuple[Parameter, ...] = (

@@ -104,12 +104,11 @@ def read_seat(path):
     _check_spring_range(r, link, spring)
     params = r.section("parameters")
     defaults = {}
-    for name, value in params.items():
+    for name in params:
         defaults[name] = r.number("parameters", name, positive=False)
-        p = PARAMETERS_BY_NAME[name]
-        if not (p.lower <= defaults[name] <= p.upper):
-            r.fail(f"parameters.{name}", f"{name} = {value} {p.unit} is outside its physical range "
-                   f"[{p.lower:g}, {p.upper:g}] {p.unit}", "correct the value (SI units)")
+        why = PARAMETERS_BY_NAME[name].outside(defaults[name])
+        if why:
+            r.fail(f"parameters.{name}", why, "correct the value (SI units)")
     r.section("friction")
     return AirSeatSetup(
         linkage=link, spring=spring, damper=damper, defaults=defaults,
