@@ -452,14 +452,12 @@ class Solution:
         """result.json, summary.md and figures into ``out_dir`` (``tuner.runs.write_outputs``), judged
         first as the command line judges ``--out``: a folder that holds a finished result is refused
         without ``force``, and no file the problem reads is ever written over."""
-        from .io.outputs import check_dir
+        from .io.outputs import check_dir, input_files
         from .report import problem_records
-        from .runs import OPTIONAL_OUTPUTS, write_outputs
+        from .runs import RUN_OUTPUTS, write_outputs
         source = getattr(self.problem, "source", None)
-        inputs = ([Path(source)] if source and source != "<memory>" else []) + [
-            Path(r.source) for r in problem_records(self.problem) if r.source and r.source != "<memory>"]
-        names = ("result.json", "summary.md", "evaluations.csv", "convergence.png") + OPTIONAL_OUTPUTS
-        check_dir(out_dir, inputs=inputs, flag="out_dir", force=force, names=names)
+        inputs = input_files([source if source != "<memory>" else None], problem_records(self.problem))
+        check_dir(out_dir, inputs=inputs, flag="out_dir", force=force, names=RUN_OUTPUTS)
         return write_outputs(self.problem, self.result, out_dir, identifiability=self.identifiability)
 
 

@@ -170,8 +170,8 @@ def _parser() -> argparse.ArgumentParser:
 
 def _problem_inputs(path, problem, records, args) -> list:
     """Every file a run reads: none of them may be an output."""
-    files = [Path(path)] + [Path(r.source) for r in records if r.source and r.source != "<memory>"]
-    return files + [p for p in (args.map, getattr(args, "warm_start", None)) if p]
+    from .io.outputs import input_files
+    return input_files([path, args.map, getattr(args, "warm_start", None)], records)
 
 
 def _check_objectives(path, problem, solver) -> None:
@@ -206,8 +206,8 @@ def _run_problem(args, kind):
     out = args.out or Path("out") / safe_name(problem.name)
     checkpoint = out / CHECKPOINT_NAME
     owner = str(Path(path).resolve())
-    from .runs import OPTIONAL_OUTPUTS
-    names = ("result.json", "summary.md", "evaluations.csv", "convergence.png") + OPTIONAL_OUTPUTS + (CHECKPOINT_NAME,)
+    from .runs import RUN_OUTPUTS
+    names = RUN_OUTPUTS + (CHECKPOINT_NAME,)
     inputs = _problem_inputs(path, problem, records, args)
     check_dir(out, inputs=inputs, force=True, names=names)     # writable at all; the rest once we know more
     _refuse_legacy_checkpoint(out, args.resume)
@@ -368,8 +368,9 @@ def _simulate_air_seat(args):
         if p is None:
             raise TunerInputError(f"unknown air-seat parameter {name!r}", where="--set",
                                   fix=f"the air seat has {', '.join(air_seat.PARAMETER_NAMES)}")
-        if not p.lower <= value <= p.upper:
-            raise TunerInputError(f"{name} = {value:g} {p.unit} is outside its physical range", where="--set",
+        why = p.outside(value)
+        if why:
+            raise TunerInputError(why, where="--set",
                                   fix=f"give {name} a value in [{p.lower:g}, {p.upper:g}] {p.unit}")
     setup = read_seat(args.seat) if args.seat else air_seat.default_setup()
     rec = load_recording(args.recording, recording_map=args.map, min_duration_s=MIN_SIMULATE_S)

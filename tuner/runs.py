@@ -101,6 +101,7 @@ def _polish(problem, result, seed, backend, progress=None):
 # outputs a run writes only for some problems or options: one left by an earlier run into the same
 # folder (--force) would be read as this run's, so write_outputs removes the ones it did not write
 OPTIONAL_OUTPUTS = ("landscape.png", "damper.csv", "damper.png", "pareto.csv", "pareto.png")
+RUN_OUTPUTS = ("result.json", "summary.md", "evaluations.csv", "convergence.png") + OPTIONAL_OUTPUTS
 
 
 def write_outputs(problem, result, out_dir, *, jobs: int = 1, backend=None, identifiability=None,

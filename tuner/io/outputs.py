@@ -71,6 +71,12 @@ def _probe(directory: Path, name: str, flag: str, shown) -> None:
         raise _oserror(shown, flag, exc) from None
 
 
+def input_files(paths, records=()) -> list:
+    """Every file a run reads: ``paths`` (None skipped) and each recording's source file (a recording
+    made in memory has none), for the ``inputs`` of ``check_file`` and ``check_dir``."""
+    return [Path(p) for p in paths if p] + [Path(r.source) for r in records if r.source and r.source != "<memory>"]
+
+
 def _guarded(check):
     """OS errors while judging a path (a name too long even to look at) become the flag's refusal."""
     import functools
