@@ -186,8 +186,10 @@ def polynomials_in_z(link: Linkage, values, degree: int = POLY_DEGREE, margin_m:
 
 @nb.njit(inline="always")
 def poly6(z, c0, c1, c2, c3, c4, c5):
-    """c0 + c1 z + ... + c5 z^5 in Estrin's order: as many operations as Horner's, but three
-    dependent multiply-adds instead of five (the air seat's kernel is bound by the latency of its
-    chain z -> damper ratio -> damper curve; z z is shared by the polynomials of one call)."""
+    """c0 + c1 z + ... + c5 z^5 in Estrin's order: three dependent multiply-adds instead of Horner's
+    five, for one multiply more (z z, which the polynomials of one call share). The air seat's kernel
+    turned out to be bound by throughput rather than latency (summing its damper curve as a tree
+    gained nothing), so the shorter chain buys little; it stays because another order would move
+    every result by rounding."""
     zz = z * z
     return (c0 + c1 * z) + zz * ((c2 + c3 * z) + zz * (c4 + c5 * z))
