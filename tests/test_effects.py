@@ -118,10 +118,17 @@ def test_end_stop_is_silent_inside_the_clearance(base_acc):
     full = seat_defaults()
     ref = simulate_effect(NONE, full, None, base_acc, 200.0)
     clearance = 1.01 * float(np.max(np.abs(ref["travel"])))
-    r = simulate_effect(get_effect("end_stop"), full, np.array([[clearance, 2e5]]), base_acc, 200.0)
+    r = simulate_effect(get_effect("end_stop"), full, np.array([[clearance, 2e5, 1.0, 1.5, 2.0]]), base_acc, 200.0)
     assert np.array_equal(r["seat_acc"], ref["seat_acc"])
-    hit = simulate_effect(get_effect("end_stop"), full, np.array([[0.5 * clearance, 2e5]]), base_acc, 200.0)
+    hit = simulate_effect(get_effect("end_stop"), full, np.array([[0.5 * clearance, 2e5, 1.0, 1.0, 0.0]]),
+                          base_acc, 200.0)
     assert np.max(np.abs(hit["travel"])) < np.max(np.abs(ref["travel"]))
+    # a bump stop only (the rebound clearance beyond the travel): compression is held as by both stops,
+    # rebound goes further than with both
+    bump = simulate_effect(get_effect("end_stop"), full, np.array([[0.5 * clearance, 2e5, 2.0, 1.0, 0.0]]),
+                           base_acc, 200.0)
+    assert bump["travel"].min() > ref["travel"].min() + 1e-3
+    assert bump["travel"].max() > hit["travel"].max() + 1e-3
 
 
 def test_simple_effects_are_what_001_already_has(base_acc):
@@ -196,3 +203,22 @@ def test_effect_problem_works_with_the_project_solvers():
     assert lsq.f <= ga.f
     r = problem.residuals(np.vstack([problem.x0, problem.x0]))
     assert r.shape[0] == 2 and np.allclose(np.sum(r ** 2, axis=1), problem.evaluate(problem.x0[None]).F[0])
+
+
+@pytest.mark.parametrize("k2", [-3e6, -4e5, 4e5, 3e6])
+def test_asymmetric_stiffness_never_turns_back(k2, base_acc):
+    """The gas-law spring K x / (1 - b x): its force rises with travel everywhere (a bare k_2 x^2 turns
+    back beyond x = K / |k_2|, 6 mm here at the bound), its quadratic term at small travel is k_2, and
+    a gravel record at the bound's strength stays finite."""
+    eff = get_effect("asymmetric_stiffness")
+    k = 17.3e3
+    x = np.linspace(-0.1, 0.1, 4001)
+    total = np.array([k * xi + eff.hook(xi, 0.0, 0.0, 1 / 65, k, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, k2)[0]
+                      for xi in x])
+    assert np.all(np.diff(total) > 0)
+    small = 1e-4
+    quad = (eff.hook(small, 0, 0, 1 / 65, k, 0, 0, 0, 0, 0, 0, 1, k2)[0]
+            + eff.hook(-small, 0, 0, 1 / 65, k, 0, 0, 0, 0, 0, 0, 1, k2)[0]) / (2 * small ** 2)
+    assert quad == pytest.approx(k2, rel=5e-4)          # the even part is k_2 x^2 / (1 - b^2 x^2)
+    r = simulate_effect(eff, seat_defaults(), np.array([[k2]]), base_acc, 200.0)
+    assert np.all(np.isfinite(r["seat_acc"]))

@@ -17,7 +17,8 @@ def fit_candidate(base, effect, train, holdout, baseline_fit, seed_key, seed, op
     """Re-identify baseline + ``effect`` (an ``Effect`` or an ``EffectSet``) on train and simulate
     holdout: a scan of ``opt.n_scan`` random points of the parameters of ``added`` (default: all of
     the effect's; for a ladder rung, the newly added member's) plus its defaults, with the other
-    parameters at ``baseline_fit``'s point, then polishes of all parameters from the best
+    parameters at ``baseline_fit``'s point (half of the points with the effect's ``shape`` parameters at
+    their defaults), then polishes of all parameters from the best
     ``opt.n_starts`` scan points. The scan's random points come from ``SeedSequence(seed,
     spawn_key=spawn_key or (7, seed_key))``, so a candidate's answer does not depend on which worker
     fits it."""
@@ -28,6 +29,9 @@ def fit_candidate(base, effect, train, holdout, baseline_fit, seed_key, seed, op
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=spawn_key or (7, seed_key)))
     lo, hi = problem.lower[nb:], problem.upper[nb:]
     scan = np.vstack([problem.x0[nb:], lo + rng.random((opt.n_scan, n_new)) * (hi - lo)])
+    shape = np.array([getattr(p, "shape", False) for p in (effect if added is None else added).parameters], bool)
+    if shape.any():             # the second half of the scan searches the simpler form (EffectParameter.shape)
+        scan[1 + opt.n_scan // 2:, shape] = problem.x0[nb:][shape]
     X = np.hstack([np.repeat(baseline_fit.x[None, :], len(scan), axis=0), scan])
     ev = problem.evaluate(X)
     n_starts = opt.n_starts if added is None else opt.rung_starts
