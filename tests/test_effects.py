@@ -118,7 +118,7 @@ def test_end_stop_is_silent_inside_the_clearance(base_acc):
     full = seat_defaults()
     ref = simulate_effect(NONE, full, None, base_acc, 200.0)
     clearance = 1.01 * float(np.max(np.abs(ref["travel"])))
-    r = simulate_effect(get_effect("end_stop"), full, np.array([[clearance, 2e5, 1.0, 1.5, 2.0]]), base_acc, 200.0)
+    r = simulate_effect(get_effect("end_stop"), full, np.array([[clearance, 2e5, 1.0, 3.0, 2.0]]), base_acc, 200.0)
     assert np.array_equal(r["seat_acc"], ref["seat_acc"])
     hit = simulate_effect(get_effect("end_stop"), full, np.array([[0.5 * clearance, 2e5, 1.0, 1.0, 0.0]]),
                           base_acc, 200.0)

@@ -138,14 +138,11 @@ def _by_hand(name, s, q, c, p, fs):
         return [dx, dv - rdd, dy, s[4], rdd], acc, x + s[3], v + s[4]
     extra = []
     if name == "end_stop":
-        # the stop law of end_stop's docstring: k d_ref (d / d_ref)^n past either clearance
-        d_ref = 0.005
-        if x > p[2] * p[0]:
-            force = p[1] * d_ref * ((x - p[2] * p[0]) / d_ref) ** p[3] * max(1.0 + p[4] * v, 0.0)
-        elif x < -p[0]:
-            force = -(p[1] * d_ref * ((-x - p[0]) / d_ref) ** p[3] * max(1.0 - p[4] * v, 0.0))
-        else:
-            force = 0.0
+        # the stop law of end_stop's docstring, k d (1 + beta d / d_ref) (1 + alpha d'), past either clearance
+        inv_d_ref = 1.0 / 0.005
+        d_r, d_c = max(x - p[2] * p[0], 0.0), max(-x - p[0], 0.0)
+        force = (p[1] * d_r * (1.0 + p[3] * d_r * inv_d_ref) * max(1.0 + p[4] * v, 0.0)
+                 - p[1] * d_c * (1.0 + p[3] * d_c * inv_d_ref) * max(1.0 - p[4] * v, 0.0))
     elif name == "stiction":
         r = v / p[1]
         force = p[0] * math.exp(-r * r) * _sat(v * fs)
@@ -192,8 +189,8 @@ def _rk4_by_hand(name, n_states, base, fs_hz, c, p, fs, n_sub=4):
     return np.array(out).T
 
 
-# parameters off the truth ranges, for the forms' other branches: a damped Hertz stop with one clearance
-# 2x the other (the short record's travel, -3.1 to +6.2 mm, reaches both), and a gas-law spring driven
+# parameters off the truth ranges, for the forms' other branches: a damped progressive stop with one
+# clearance 2x the other (the short record's travel, -3.1 to +6.2 mm, reaches both), and a gas-law spring driven
 # into its clamp (1 - b x held at 0.1 beyond x = 0.9 K_s1 / k_2 = 2.6 mm; travel reaches 4 mm)
 _OTHER_BRANCHES = {"end_stop": (0.002, 8e4, 2.0, 1.5, 8.0), "asymmetric_stiffness": (6e6,)}
 
@@ -252,22 +249,23 @@ def _interp(base, fs_hz):
 def test_end_stop_with_frame_mode_matches_an_independent_solve():
     """Linear seat (K_s1, C_s) with bump stops on a flexible frame, written out by hand as one ODE:
       a_s = -(K_s1 x + C_s v + F_stop(x)) / m              suspension force over the seat mass
-      F_stop = +-k_stop d_ref (d / d_ref)^1.5 (1 + 3 d')    damped Hertz stops, 4 mm (compression), 6 mm (rebound)
+      F_stop = +-k_stop d (1 + 2 d / 5 mm) (1 + 3 d')      damped progressive stops, 4 mm (compression), 6 mm (rebound)
       r'' = -w^2 r - 2 zeta w r' - m a_s / m_f - q''       frame (driven by the base and the seat)
       v'  = a_s - q'' - r''                                 seat pan relative to the frame top
     seat acceleration a_s, travel x + r. DOP853 at rtol 1e-10 against the kernel's RK4 (h = 1.25 ms)."""
     lin = get_baseline("seat_linear")
     full = lin.full([[18e3, 400.0]])
     m, k1, cs = 65.0, 18e3, 400.0
-    gap, k_stop, gap_r, n, d_ref, alpha = 0.004, 2e5, 0.006, 1.5, 0.005, 3.0
+    gap, k_stop, gap_r, beta, d_ref, alpha = 0.004, 2e5, 0.006, 2.0, 0.005, 3.0
     f_f, zeta_f, m_f = 22.0, 0.05, 12.0
     base = band_noise(3.0, 4.0, seed=8)
     q = _interp(base, FS_HZ)
     w = 2 * np.pi * f_f
 
     def a_s(x, v):
-        stop = (k_stop * d_ref * (max(x - gap_r, 0.0) / d_ref) ** n * max(1 + alpha * v, 0.0)
-                - k_stop * d_ref * (max(-x - gap, 0.0) / d_ref) ** n * max(1 - alpha * v, 0.0))
+        d_r, d_c = max(x - gap_r, 0.0), max(-x - gap, 0.0)
+        stop = (k_stop * d_r * (1 + beta * d_r / d_ref) * max(1 + alpha * v, 0.0)
+                - k_stop * d_c * (1 + beta * d_c / d_ref) * max(1 - alpha * v, 0.0))
         return -(k1 * x + cs * v + stop) / m
 
     def f(t, s):
@@ -281,9 +279,9 @@ def test_end_stop_with_frame_mode_matches_an_independent_solve():
     ref_acc = np.array([a_s(x, v) for x, v in zip(sol.y[0], sol.y[1])])
     ref_travel = sol.y[0] + sol.y[3]
     r = simulate_effects([get_effect("end_stop"), get_effect("frame_mode")], full,
-                         [np.array([[gap, k_stop, gap_r / gap, n, alpha]]), np.array([[f_f, zeta_f, m_f]])], base, FS_HZ,
+                         [np.array([[gap, k_stop, gap_r / gap, beta, alpha]]), np.array([[f_f, zeta_f, m_f]])], base, FS_HZ,
                          outputs=EFFECT_OUTPUTS)
-    assert np.max(sol.y[0]) > 1.5 * gap_r and np.min(sol.y[0]) < -1.5 * gap       # both stops are hit
+    assert np.max(sol.y[0]) > 1.3 * gap_r and np.min(sol.y[0]) < -1.3 * gap       # both stops are hit
     rel = lambda a, b: np.sqrt(np.mean((a - b) ** 2) / np.mean(b ** 2))   # noqa: E731
     assert rel(r["seat_acc"][0], ref_acc) < 2e-3
     assert rel(r["travel"][0], ref_travel) < 2e-3
