@@ -222,3 +222,32 @@ def test_asymmetric_stiffness_never_turns_back(k2, base_acc):
     assert quad == pytest.approx(k2, rel=5e-4)          # the even part is k_2 x^2 / (1 - b^2 x^2)
     r = simulate_effect(eff, seat_defaults(), np.array([[k2]]), base_acc, 200.0)
     assert np.all(np.isfinite(r["seat_acc"]))
+
+
+def test_a_form_the_train_records_cannot_see_goes_back_to_the_simpler_one():
+    """simplest_form: stops beyond the train records' travel leave the rebound clearance, progression and
+    loss free (the train gap does not change with them): all go back to the old form's values. At the
+    truth's clearance and stiffness (a linear stop) a progression the records do see is dropped
+    because the linear stop fits them better."""
+    from dataclasses import replace
+
+    from tuner.analysis.diagnosis.candidates import simplest_form
+    from tuner.datasets.blind import make_case
+    from tuner.effects.problem import fit
+
+    case = make_case("end_stop", 0.5, seed=47, duration_s=6.0)
+    problem = EffectProblem(get_baseline("seat"), get_effect("end_stop"), case.train)
+    start = fit(problem, seed=0, starts=[problem.x0], max_iterations=2)
+    truth = case.truth_effect
+    assert max(float(np.max(np.abs(r.travel))) for r in case.train) < 0.039
+
+    def at(gap, k, ratio, progression, damping):
+        x = start.x.copy()
+        x[-5:] = gap, math.log10(k), math.log10(ratio), progression, damping     # search coordinates
+        return replace(start, result=replace(start.result, x=x, f=float(problem.evaluate(x[None, :]).F[0])))
+
+    unseen = simplest_form(problem, at(0.039, 5e4, 5.0, 3.0, 2.0), 1e-5)          # clearances beyond any travel
+    assert (unseen.effect["rebound_gap_ratio"], unseen.effect["progression"], unseen.effect["damping_s_per_m"]) \
+        == (1.0, 0.0, 0.0)
+    g, k = truth["gap_m"], truth["k_stop_N_per_m"]
+    assert simplest_form(problem, at(g, k, 1.0, 3.0, 0.0), 1e-5).effect["progression"] == 0.0

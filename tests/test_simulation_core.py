@@ -138,11 +138,12 @@ def _by_hand(name, s, q, c, p, fs):
         return [dx, dv - rdd, dy, s[4], rdd], acc, x + s[3], v + s[4]
     extra = []
     if name == "end_stop":
-        # the stop law of end_stop's docstring, k d (1 + beta d / d_ref) (1 + alpha d'), past either clearance
+        # the stop law of end_stop's docstring, k d (1 + beta d / d_ref) / (1 + beta) (1 + alpha d'), past either clearance
         inv_d_ref = 1.0 / 0.005
         d_r, d_c = max(x - p[2] * p[0], 0.0), max(-x - p[0], 0.0)
-        force = (p[1] * d_r * (1.0 + p[3] * d_r * inv_d_ref) * max(1.0 + p[4] * v, 0.0)
-                 - p[1] * d_c * (1.0 + p[3] * d_c * inv_d_ref) * max(1.0 - p[4] * v, 0.0))
+        k = p[1] / (1.0 + p[3])
+        force = (k * d_r * (1.0 + p[3] * d_r * inv_d_ref) * max(1.0 + p[4] * v, 0.0)
+                 - k * d_c * (1.0 + p[3] * d_c * inv_d_ref) * max(1.0 - p[4] * v, 0.0))
     elif name == "stiction":
         r = v / p[1]
         force = p[0] * math.exp(-r * r) * _sat(v * fs)
@@ -249,7 +250,7 @@ def _interp(base, fs_hz):
 def test_end_stop_with_frame_mode_matches_an_independent_solve():
     """Linear seat (K_s1, C_s) with bump stops on a flexible frame, written out by hand as one ODE:
       a_s = -(K_s1 x + C_s v + F_stop(x)) / m              suspension force over the seat mass
-      F_stop = +-k_stop d (1 + 2 d / 5 mm) (1 + 3 d')      damped progressive stops, 4 mm (compression), 6 mm (rebound)
+      F_stop = +-k_stop d (1 + 2 d / 5 mm) / 3 (1 + 3 d')  damped progressive stops, 4 mm (compression), 6 mm (rebound)
       r'' = -w^2 r - 2 zeta w r' - m a_s / m_f - q''       frame (driven by the base and the seat)
       v'  = a_s - q'' - r''                                 seat pan relative to the frame top
     seat acceleration a_s, travel x + r. DOP853 at rtol 1e-10 against the kernel's RK4 (h = 1.25 ms)."""
@@ -264,8 +265,8 @@ def test_end_stop_with_frame_mode_matches_an_independent_solve():
 
     def a_s(x, v):
         d_r, d_c = max(x - gap_r, 0.0), max(-x - gap, 0.0)
-        stop = (k_stop * d_r * (1 + beta * d_r / d_ref) * max(1 + alpha * v, 0.0)
-                - k_stop * d_c * (1 + beta * d_c / d_ref) * max(1 - alpha * v, 0.0))
+        stop = (k_stop / (1 + beta) * d_r * (1 + beta * d_r / d_ref) * max(1 + alpha * v, 0.0)
+                - k_stop / (1 + beta) * d_c * (1 + beta * d_c / d_ref) * max(1 - alpha * v, 0.0))
         return -(k1 * x + cs * v + stop) / m
 
     def f(t, s):

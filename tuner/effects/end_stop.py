@@ -4,8 +4,9 @@ Penetration d = -x - gap into the compression (bump) stop, x - r gap into the re
 (r: the rebound clearance's ratio to the compression one); the stop force, added to the suspension
 force, is
 
-    F = k_stop d (1 + beta d / d_ref) max(1 + alpha d', 0)      (d > 0; d_ref = 5 mm; d' the penetration rate)
+    F = k_stop d (1 + beta d / d_ref) / (1 + beta) max(1 + alpha d', 0)      (d > 0; d' the penetration rate)
 
+with d_ref = 5 mm, so k_stop is the stop's secant stiffness at 5 mm whatever its progression beta
 signed to resist the travel, zero between the stops, never pulling (the buffer leaves faster than it
 recovers). Shows in the data as a gap that grows with travel beyond a clearance (spikes at travel
 peaks, broadband above the seat resonance). Off: k_stop = 0.
@@ -15,7 +16,9 @@ seat's bump and top-out stops sit at different travels from its static height (t
 moves both), some seats have only a bump stop (a rebound clearance beyond the travel), and rubber or
 polyurethane buffers stiffen as they are squeezed: their force-deflection curves are fitted with
 polynomials in the deflection, here linear plus quadratic (beta: how much stiffer the stop is at 5 mm
-than at contact, d ref). The loss alpha is in the form of K. H. Hunt and F. R. E. Crossley (1975, ASME
+than at contact). k_stop is held at 5 mm, not at contact: at contact it would trade off against beta
+over a seat's few millimetres of penetration (a run of benchmarks/diagnose_blind.py held that way
+left its own library stop at 63 % of the excess, the polish stalled in the trade-off). The loss alpha is in the form of K. H. Hunt and F. R. E. Crossley (1975, ASME
 J. Appl. Mech. 42, 440-445): proportional to the elastic force, so there is no force jump at first
 contact, and a restitution e ~ 1 - (2/3) alpha v_impact. The independent blind benchmark's stops
 (asymmetric, Hertz, progressive, one-sided, with loss) left 15-30 % of their excess to the symmetric
@@ -41,7 +44,7 @@ F_MAX_N = 5000.0         # ...or the penetration where the stop's elastic force 
 PARAMETERS = (
     EffectParameter("gap_m", "m", 0.015, 0.003, 0.040, 0.015, "clearance from static equilibrium to the compression stop",
                     truth=(0.018, 0.012)),
-    EffectParameter("k_stop_N_per_m", "N/m", 50e3, 5e3, 1e6, 0.0, "stop stiffness at first contact", log=True,
+    EffectParameter("k_stop_N_per_m", "N/m", 50e3, 5e3, 1e6, 0.0, "stop stiffness (secant, at 5 mm penetration)", log=True,
                     truth=(40e3, 150e3)),
     EffectParameter("rebound_gap_ratio", "-", 1.0, 0.3, 6.0, 1.0,
                     "rebound clearance over the compression one (beyond the travel: no rebound stop)", log=True,
@@ -59,8 +62,9 @@ PARAMETERS = (
 def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, gap, k_stop, ratio, progression, damping):
     d_r = max(x - ratio * gap, 0.0)            # into the rebound stop
     d_c = max(-x - gap, 0.0)                   # into the compression stop
-    f_r = k_stop * d_r * (1.0 + progression * d_r * INV_D_REF) * max(1.0 + damping * v, 0.0)
-    f_c = k_stop * d_c * (1.0 + progression * d_c * INV_D_REF) * max(1.0 - damping * v, 0.0)
+    k = k_stop / (1.0 + progression)           # the stiffness at contact
+    f_r = k * d_r * (1.0 + progression * d_r * INV_D_REF) * max(1.0 + damping * v, 0.0)
+    f_c = k * d_c * (1.0 + progression * d_c * INV_D_REF) * max(1.0 - damping * v, 0.0)
     return (f_r - f_c,)
 
 
@@ -69,7 +73,8 @@ def fastest_rate(coef, eff, fscale):
     reaches F_MAX_N (at most D_MAX_M): a steeper stop is never loaded that far on a seat, and where a
     run does get there the kernel's check of non-finite states catches it."""
     inv_m, k_s1, k_b, c_s = coef[:, 0], coef[:, 1], coef[:, 3], coef[:, 4]
-    k_stop, beta, alpha = np.abs(eff[:, 1]), np.abs(eff[:, 3]), np.abs(eff[:, 4])
+    beta, alpha = np.abs(eff[:, 3]), np.abs(eff[:, 4])
+    k_stop = np.abs(eff[:, 1]) / (1.0 + beta)              # at contact
     # F(d) = k d (1 + beta d / d_ref) = F_MAX_N, solved for d (the root written so that beta = 0 is F / k)
     with np.errstate(divide="ignore", invalid="ignore"):
         d = 2 * F_MAX_N / (k_stop + np.sqrt(k_stop ** 2 + 4 * k_stop * beta * F_MAX_N / D_REF_M))

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -19,7 +20,7 @@ def fit_candidate(base, effect, train, holdout, baseline_fit, seed_key, seed, op
     the effect's; for a ladder rung, the newly added member's) plus its defaults, with the other
     parameters at ``baseline_fit``'s point (half of the points with the effect's ``shape`` parameters at
     their defaults), then polishes of all parameters from the best
-    ``opt.n_starts`` scan points. The scan's random points come from ``SeedSequence(seed,
+    ``opt.n_starts`` scan points, then ``simplest_form``. The scan's random points come from ``SeedSequence(seed,
     spawn_key=spawn_key or (7, seed_key))``, so a candidate's answer does not depend on which worker
     fits it."""
     t0 = time.perf_counter()
@@ -37,9 +38,36 @@ def fit_candidate(base, effect, train, holdout, baseline_fit, seed_key, seed, op
     n_starts = opt.n_starts if added is None else opt.rung_starts
     order = [i for i in np.argsort(ev.F, kind="stable") if np.isfinite(ev.F[i])][:n_starts]
     best = fit(problem, seed=seed, starts=[X[i] for i in order] or [X[0]], tol=opt.fit_tol)
+    best = simplest_form(problem, best, opt.fit_tol)
     sims = problem.with_records(tuple(holdout)).simulate(best.x[None, :])
     return {"effect": effect, "fit": best, "problem": problem, "n_evaluations": best.n_evaluations + len(X),
             "sims": [s["seat_acc"][0] for s in sims], "time_s": time.perf_counter() - t0}
+
+
+def simplest_form(problem, best, tol: float):
+    """``best`` with each ``shape`` parameter (``EffectParameter.shape``) the train records cannot tell
+    from its default put back to the default: the train gap rises by at most ``tol`` (relative, the
+    polish's own tolerance) when it is. Why: a rebound stop the train records never reach leaves its
+    clearance free, the polish wanders off along it (to a stop 5x further out, measured), and the
+    holdout, which does reach it, then sees no stop; the simpler form is the one to extrapolate with."""
+    params = problem.effect.parameters
+    shape = [i for i, p in enumerate(params) if getattr(p, "shape", False)]
+    if not shape:
+        return best
+    nb = len(problem.lower) - len(params)
+    x, f = best.x.copy(), best.f
+    for i in shape:
+        if x[nb + i] == problem.x0[nb + i]:
+            continue
+        trial = x.copy()
+        trial[nb + i] = problem.x0[nb + i]
+        ft = float(problem.evaluate(trial[None, :]).F[0])
+        if np.isfinite(ft) and ft <= best.f * (1.0 + tol):
+            x, f = trial, ft
+    if np.array_equal(x, best.x):
+        return best
+    b, e = problem.as_dicts(x)
+    return replace(best, result=replace(best.result, x=x, f=f), baseline=b, effect=e)
 
 
 def score_candidate(raw, base, holdout, fs, k, base_record_gaps, base_gap, floor_gap, meas_wrms,
