@@ -33,12 +33,14 @@ ladder when a rung removed less than half of what was left; it named 2/10 compou
 that run showed true second effects removing 32-80 % of what was left, look-alikes 26-51 %; the rule
 became "at least one noise floor, beyond the bootstrap spread" (``min_rung_gain_floors``). The
 library's forms then grew where this benchmark showed them too narrow (2026-12-18, developed on seeds
-1-5, then run here once): end stops with two clearances, a penetration exponent and Hunt-Crossley loss
-(the loss is this benchmark's hunt_crossley_stop form, so those cases now test the fit more than the
-form; the Kelvin-Voigt and progressive stops remain other forms), and the even spring as a gas-law
-spring (the bare quadratic turned back and ran away on an air spring). Compound sets named exactly went
-from 2/10 to 4/10; other-form singles stayed at 7/11; the timing case went from 33 to 58 s, half of it
-the end stop's five-parameter polish.
+1-5, then run here): end stops with two clearances, a progression (linear plus quadratic in the
+penetration) and Hunt-Crossley loss (the loss is this benchmark's hunt_crossley_stop form; its Hertz
+exponent is not in the library), the even spring as a gas-law spring (the bare quadratic turned back
+and ran away on an air spring), and shape parameters the train records cannot see put back to the
+simpler form. Compound sets named exactly went from 2/10 to 3/10, other-form singles stayed at 7/11,
+the timing case went from 33 to 39 s. A first run with a d^n stop (the Hertz form in the library)
+named 4/10 compounds (the zener foam + Hertz stop + time skew case too) and took 58 s: pow kept the
+kernel out of SIMD lanes.
 
     python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (15-25 minutes on 2 cores)
 """
