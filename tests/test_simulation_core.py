@@ -138,7 +138,7 @@ def _by_hand(name, s, q, c, p, fs):
         return [dx, dv - rdd, dy, s[4], rdd], acc, x + s[3], v + s[4]
     extra = []
     if name == "end_stop":
-        # the stop law of end_stop's docstring, k d (1 + beta d / d_ref) / (1 + beta) (1 + alpha d'), past either clearance
+        # end_stop's docstring: k d (1 + beta d / d_ref) / (1 + beta) (1 + alpha d'), past either clearance
         inv_d_ref = 1.0 / 0.005
         d_r, d_c = max(x - p[2] * p[0], 0.0), max(-x - p[0], 0.0)
         k = p[1] / (1.0 + p[3])
@@ -280,8 +280,8 @@ def test_end_stop_with_frame_mode_matches_an_independent_solve():
     ref_acc = np.array([a_s(x, v) for x, v in zip(sol.y[0], sol.y[1])])
     ref_travel = sol.y[0] + sol.y[3]
     r = simulate_effects([get_effect("end_stop"), get_effect("frame_mode")], full,
-                         [np.array([[gap, k_stop, gap_r / gap, beta, alpha]]), np.array([[f_f, zeta_f, m_f]])], base, FS_HZ,
-                         outputs=EFFECT_OUTPUTS)
+                         [np.array([[gap, k_stop, gap_r / gap, beta, alpha]]), np.array([[f_f, zeta_f, m_f]])],
+                         base, FS_HZ, outputs=EFFECT_OUTPUTS)
     assert np.max(sol.y[0]) > 1.3 * gap_r and np.min(sol.y[0]) < -1.3 * gap       # both stops are hit
     rel = lambda a, b: np.sqrt(np.mean((a - b) ** 2) / np.mean(b ** 2))   # noqa: E731
     assert rel(r["seat_acc"][0], ref_acc) < 2e-3

@@ -50,7 +50,7 @@ class EffectParameter:
     """One parameter of an effect. ``off`` is the value at which the effect vanishes exactly (it
     may lie outside [lower, upper], e.g. inf for a rigid frame); ``log``: search it on a log scale;
     ``truth``: the (weak, strong) range the blind-case generator draws plausible truths from;
-    ``shape``: a parameter of the effect's form that a richer form added (an exponent, a second
+    ``shape``: a parameter of the effect's form that a richer form added (a progression, a second
     clearance): half of a candidate's random scan keeps it at ``default``, the simpler form's value,
     so that the extra dimensions do not thin out the search of the parameters that matter most."""
 

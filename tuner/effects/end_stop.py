@@ -1,33 +1,35 @@
 """End stops: rubber bump stops that engage when the travel exceeds a clearance.
 
 Penetration d = -x - gap into the compression (bump) stop, x - r gap into the rebound (top-out) stop
-(r: the rebound clearance's ratio to the compression one); the stop force, added to the suspension
+(r: the rebound clearance's ratio to the compression one). The stop force, added to the suspension
 force, is
 
-    F = k_stop d (1 + beta d / d_ref) / (1 + beta) max(1 + alpha d', 0)      (d > 0; d' the penetration rate)
+    F = k_stop d (1 + beta d / d_ref) / (1 + beta) max(1 + alpha d', 0)      (d > 0; d' = dd/dt)
 
-with d_ref = 5 mm, so k_stop is the stop's secant stiffness at 5 mm whatever its progression beta
-signed to resist the travel, zero between the stops, never pulling (the buffer leaves faster than it
-recovers). Shows in the data as a gap that grows with travel beyond a clearance (spikes at travel
-peaks, broadband above the seat resonance). Off: k_stop = 0.
+with d_ref = 5 mm, so that k_stop is the stop's secant stiffness at 5 mm whatever its progression
+beta. F is signed to resist the travel, zero between the stops, and never pulls (the buffer leaves
+faster than it recovers). Shows in the data as a gap that grows with travel beyond a clearance
+(spikes at travel peaks, broadband above the seat resonance). Off: k_stop = 0.
 
-Why two clearances, a progression and a loss (the first form had one clearance, beta = alpha = 0): a
-seat's bump and top-out stops sit at different travels from its static height (the height adjustment
-moves both), some seats have only a bump stop (a rebound clearance beyond the travel), and rubber or
-polyurethane buffers stiffen as they are squeezed: their force-deflection curves are fitted with
-polynomials in the deflection, here linear plus quadratic (beta: how much stiffer the stop is at 5 mm
-than at contact). k_stop is held at 5 mm, not at contact: at contact it would trade off against beta
-over a seat's few millimetres of penetration (a run of benchmarks/diagnose_blind.py held that way
-left its own library stop at 63 % of the excess, the polish stalled in the trade-off). The loss alpha is in the form of K. H. Hunt and F. R. E. Crossley (1975, ASME
-J. Appl. Mech. 42, 440-445): proportional to the elastic force, so there is no force jump at first
-contact, and a restitution e ~ 1 - (2/3) alpha v_impact. The independent blind benchmark's stops
-(asymmetric, Hertz, progressive, one-sided, with loss) left 15-30 % of their excess to the symmetric
-linear stop on development seeds.
+Why two clearances, a progression and a loss (the first form had one clearance, beta = alpha = 0):
+- a seat's bump and top-out stops sit at different travels from its static height (the height
+  adjustment moves both), and some seats have only a bump stop (a rebound clearance beyond the travel);
+- rubber and polyurethane buffers stiffen as they are squeezed; their force-deflection curves are
+  fitted with polynomials in the deflection, here linear plus quadratic (beta: how much stiffer the
+  stop is at 5 mm than at contact);
+- the loss alpha is in the form of K. H. Hunt and F. R. E. Crossley (1975, ASME J. Appl. Mech. 42,
+  440-445): proportional to the elastic force, so there is no force jump at first contact, and a
+  restitution e ~ 1 - (2/3) alpha v_impact.
+The independent blind benchmark's stops (asymmetric, Hertz, progressive, one-sided, with loss) left
+15-30 % of their excess to the symmetric linear stop on development seeds.
 
-The form's parameters (r, beta, alpha) are ``shape`` parameters: half of a candidate's scan keeps
-them at the old form's values (r = 1, beta = alpha = 0), so the richer form is never searched worse
-than the old one was. The hook is branch-free arithmetic (no pow, which would stop the kernel from
-running the rows of a batch in SIMD lanes: a d^n form made a candidate evaluation 4-7x dearer).
+k_stop is held at 5 mm, not at contact: at contact it trades off against beta over a seat's few
+millimetres of penetration (a run of benchmarks/diagnose_blind.py written that way left its own
+library stop at 63 % of the excess, the polish stalled in the trade-off). The form's parameters
+(r, beta, alpha) are ``shape`` parameters: half of a candidate's scan keeps them at the old form's
+values (r = 1, beta = alpha = 0), so the richer form is never searched worse than the old one was.
+The hook is branch-free arithmetic with no pow: a d^n form kept the kernel from running the rows of
+a batch in SIMD lanes and made a candidate evaluation 4-7x dearer (measured).
 """
 from __future__ import annotations
 
@@ -42,13 +44,13 @@ INV_D_REF = 1.0 / D_REF_M
 D_MAX_M = 0.02           # the most penetration the stability estimate assumes...
 F_MAX_N = 5000.0         # ...or the penetration where the stop's elastic force reaches this (8 g on 65 kg)
 PARAMETERS = (
-    EffectParameter("gap_m", "m", 0.015, 0.003, 0.040, 0.015, "clearance from static equilibrium to the compression stop",
-                    truth=(0.018, 0.012)),
-    EffectParameter("k_stop_N_per_m", "N/m", 50e3, 5e3, 1e6, 0.0, "stop stiffness (secant, at 5 mm penetration)", log=True,
-                    truth=(40e3, 150e3)),
+    EffectParameter("gap_m", "m", 0.015, 0.003, 0.040, 0.015,
+                    "clearance from static equilibrium to the compression stop", truth=(0.018, 0.012)),
+    EffectParameter("k_stop_N_per_m", "N/m", 50e3, 5e3, 1e6, 0.0, "stop stiffness (secant, at 5 mm penetration)",
+                    log=True, truth=(40e3, 150e3)),
     EffectParameter("rebound_gap_ratio", "-", 1.0, 0.3, 6.0, 1.0,
                     "rebound clearance over the compression one (beyond the travel: no rebound stop)", log=True,
-                    truth=(1.0, 1.0), shape=True),        # the blind cases' stops (tuner.datasets.blind) stay symmetric,
+                    truth=(1.0, 1.0), shape=True),        # tuner.datasets.blind's stops stay symmetric,
     EffectParameter("progression", "-", 0.0, 0.0, 10.0, 0.0,
                     "how much stiffer the stop is at 5 mm than at contact (0: linear)",
                     truth=(0.0, 0.0), shape=True),        # linear

@@ -18,9 +18,9 @@ def fit_candidate(base, effect, train, holdout, baseline_fit, seed_key, seed, op
     """Re-identify baseline + ``effect`` (an ``Effect`` or an ``EffectSet``) on train and simulate
     holdout: a scan of ``opt.n_scan`` random points of the parameters of ``added`` (default: all of
     the effect's; for a ladder rung, the newly added member's) plus its defaults, with the other
-    parameters at ``baseline_fit``'s point (half of the points with the effect's ``shape`` parameters at
-    their defaults), then polishes of all parameters from the best
-    ``opt.n_starts`` scan points, then ``simplest_form``. The scan's random points come from ``SeedSequence(seed,
+    parameters at ``baseline_fit``'s point (half of the points with the effect's ``shape`` parameters
+    at their defaults), then polishes of all parameters from the best ``opt.n_starts`` scan points,
+    then ``simplest_form``. The scan's random points come from ``SeedSequence(seed,
     spawn_key=spawn_key or (7, seed_key))``, so a candidate's answer does not depend on which worker
     fits it."""
     t0 = time.perf_counter()
@@ -45,11 +45,12 @@ def fit_candidate(base, effect, train, holdout, baseline_fit, seed_key, seed, op
 
 
 def simplest_form(problem, best, tol: float):
-    """``best`` with each ``shape`` parameter (``EffectParameter.shape``) the train records cannot tell
-    from its default put back to the default: the train gap rises by at most ``tol`` (relative, the
-    polish's own tolerance) when it is. Why: a rebound stop the train records never reach leaves its
-    clearance free, the polish wanders off along it (to a stop 5x further out, measured), and the
-    holdout, which does reach it, then sees no stop; the simpler form is the one to extrapolate with."""
+    """``best`` with each ``shape`` parameter (``EffectParameter.shape``) put back to its default where
+    that raises the train gap by at most ``tol`` (relative: the polish's own tolerance), i.e. where the
+    train records cannot tell the richer form from the simpler one. Why: a rebound stop the train
+    records never reach leaves its clearance free, the polish wanders off along it (to a stop 5x
+    further out, measured), and the holdout, which does reach it, then sees no stop; the simpler
+    form is the one to extrapolate with."""
     params = problem.effect.parameters
     shape = [i for i, p in enumerate(params) if getattr(p, "shape", False)]
     if not shape:
