@@ -396,9 +396,8 @@ def _simulate(args):
     from .models import seat
     from .models.seat_simulator import simulate_seat
 
-    from .io.outputs import check_file
-    inputs = [args.recording] + ([args.map] if args.map else []) + ([args.seat] if args.seat else [])
-    check_file(args.out, inputs=inputs, flag="--out", force=args.force)
+    from .io.outputs import check_file, input_files
+    check_file(args.out, inputs=input_files([args.recording, args.map, args.seat]), flag="--out", force=args.force)
     if args.seat is not None and args.model != "air_seat":
         raise TunerInputError("--seat is a seat file of the 002 air seat", where="--seat",
                               fix="add --model air_seat, or leave --seat out")
@@ -547,7 +546,7 @@ def _sensitivity(args):
     from .problems.definition import load_problem
     from .io.atomic import atomic_write_text
 
-    from .io.outputs import RunLock, check_dir
+    from .io.outputs import RunLock, check_dir, input_files
     from .report import problem_records as report_records
     problem = load_problem(args.problem, recording_map=args.map)
     from .problems.definition import MIN_RECORD_S
@@ -557,7 +556,8 @@ def _sensitivity(args):
     for rec in records:
         refuse_unphysical_recording(rec)
     _say_read_as(records)
-    inputs = [args.problem] + [Path(r.source) for r in records] + ([args.map] if args.map else [])
+    inputs = input_files([args.problem, args.map], records)
+
     def judge():
         check_dir(args.out, inputs=inputs, force=args.force, finished="sensitivity.json",
                   names=("sensitivity.md", "sensitivity.json", "sensitivity.png"))

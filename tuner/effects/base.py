@@ -89,6 +89,10 @@ class HasParameters:
     def default_values(self) -> np.ndarray:
         return np.array([p.default for p in self.parameters], dtype=float)
 
+    def shape_mask(self) -> np.ndarray:
+        """(n_params,) bool: which parameters are ``shape`` parameters (``EffectParameter.shape``)."""
+        return np.array([p.shape for p in self.parameters], dtype=bool)
+
 
 def _no_extra_rate(coef, eff, fscale):
     return np.zeros(len(coef))

@@ -30,7 +30,7 @@ def fit_candidate(base, effect, train, holdout, baseline_fit, seed_key, seed, op
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=spawn_key or (7, seed_key)))
     lo, hi = problem.lower[nb:], problem.upper[nb:]
     scan = np.vstack([problem.x0[nb:], lo + rng.random((opt.n_scan, n_new)) * (hi - lo)])
-    shape = np.array([getattr(p, "shape", False) for p in (effect if added is None else added).parameters], bool)
+    shape = (effect if added is None else added).shape_mask()
     if shape.any():             # the second half of the scan searches the simpler form (EffectParameter.shape)
         scan[1 + opt.n_scan // 2:, shape] = problem.x0[nb:][shape]
     X = np.hstack([np.repeat(baseline_fit.x[None, :], len(scan), axis=0), scan])
@@ -51,11 +51,10 @@ def simplest_form(problem, best, tol: float):
     records never reach leaves its clearance free, the polish wanders off along it (to a stop 5x
     further out, measured), and the holdout, which does reach it, then sees no stop; the simpler
     form is the one to extrapolate with."""
-    params = problem.effect.parameters
-    shape = [i for i, p in enumerate(params) if getattr(p, "shape", False)]
-    if not shape:
+    shape = np.flatnonzero(problem.effect.shape_mask())
+    if not shape.size:
         return best
-    nb = len(problem.lower) - len(params)
+    nb = len(problem.lower) - problem.effect.n_params
     x, f = best.x.copy(), best.f
     for i in shape:
         if x[nb + i] == problem.x0[nb + i]:
