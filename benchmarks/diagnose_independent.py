@@ -40,7 +40,15 @@ and ran away on an air spring), and shape parameters the train records cannot se
 simpler form. Compound sets named exactly went from 2/10 to 3/10, other-form singles stayed at 7/11,
 the timing case went from 33 to 39 s. A first run with a d^n stop (the Hertz form in the library)
 named 4/10 compounds (the zener foam + Hertz stop + time skew case too) and took 58 s: pow kept the
-kernel out of SIMD lanes.
+kernel out of SIMD lanes. Then (developed on seeds 1-3, then run here) three more forms grew: the base
+drift is estimated per record, from that record's own channels (a drift fitted as offset and slope on
+the train records cannot carry over to the holdout's drift: the library's own form had the Bouc-Wen +
+cushion + drift case name time skew or stop short); Dahl hysteresis took LuGre's pre-sliding damping
+(this benchmark's LuGre form has that term; hysteresis alone then explained 92 % of a LuGre single on
+seat_linear instead of 74 %, dev seed 1); the payload cushion took a hardening secant (Deng, Davies and
+Bajaj's polynomial foam; 98 % of a nonlinear-foam single instead of 92 %, dev seed 3). Compound sets
+named exactly went from 3/10 to 6/10, other-form singles from 7/11 to 8/11, the timing case from 39 to
+43 s.
 
     python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (15-25 minutes on 2 cores)
 """

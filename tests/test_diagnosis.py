@@ -43,7 +43,7 @@ def test_blind_cases_are_reproducible_and_carry_no_truth():
     for rec in a.train + a.holdout:
         assert set(rec.meta) == {"synthetic"}                 # no clean signals, no truth
     d = a.to_dict()
-    assert d["effect"] == "hysteresis" and set(d["truth_effect"]) == {"F_hyst_N", "delta_hyst_m"}
+    assert d["effect"] == "hysteresis" and set(d["truth_effect"]) == {"F_hyst_N", "delta_hyst_m", "c_presliding_N_s_per_m"}
     assert d["train"] == ["highway_65kmh", "gravel_50kmh"] and d["holdout"] == ["highway_85kmh", "gravel_60kmh"]
     json.dumps(d)
 

@@ -17,7 +17,7 @@ from tuner.analysis.diagnosis.options import DiagnosisOptions
 from tuner.analysis.diagnosis.resample import BlockResampler
 from tuner.datasets import blind, field
 from tuner.effects import NONE, get_effect
-from tuner.effects.faults import FAULTS, fractional_delay
+from tuner.effects.faults import FAULTS, estimated_drift, fractional_delay
 from tuner.effects.kernel import simulate_effect, simulate_effects
 from tuner.effects.sets import EffectSet, compatible, simulate_candidate
 from tuner.io.recording import Recording
@@ -70,17 +70,42 @@ def test_a_set_is_its_effects_in_one_kernel_and_its_faults_on_the_channels():
     stop, stick = get_effect("end_stop"), get_effect("stiction")
     vals = [stop.truth_values(0.7)[None, :], stick.truth_values(0.5)[None, :]]
     es = EffectSet((stop, stick, FAULTS["gain_error"], FAULTS["base_drift"]))
-    row = np.hstack(vals + [[[0.05]], [[0.1, 0.002]]])
-    out, unstable = simulate_candidate(es, full, row, base, FS)
-    drift = 0.1 + 0.002 * np.arange(base.size) / FS
+    row = np.hstack(vals + [[[0.05]], [[0.1]]])
+    seat_read = 0.5 * base + 0.05                  # any measured seat channel: the drift is estimated from it
+    out, unstable = simulate_candidate(es, full, row, base, FS, seat_read=seat_read)
+    drift = estimated_drift(base, seat_read, FS, 0.1)
     ref = simulate_effects((stop, stick), full, vals, base - drift, FS, outputs=("seat_acc",))["seat_acc"][0]
     assert not unstable[0] and np.allclose(out["seat_acc"][0], 1.05 * ref, rtol=1e-12, atol=1e-12)
+    # without a measured seat channel (a proposed test) there is no drift to remove
+    bare, _ = simulate_candidate(es, full, row, base, FS)
+    ref = simulate_effects((stop, stick), full, vals, base, FS, outputs=("seat_acc",))["seat_acc"][0]
+    assert np.allclose(bare["seat_acc"][0], 1.05 * ref, rtol=1e-12, atol=1e-12)
     # a one-effect candidate keeps its own code path: the same numbers as simulate_effect
     one, _ = simulate_candidate(stop, full, vals[0], base, FS)
     assert np.array_equal(one["seat_acc"], simulate_effect(stop, full, vals[0], base, FS)["seat_acc"])
     # two effects of one structural stage cannot be in one set
     assert not compatible((get_effect("payload_compliance"),), get_effect("payload_compliance"))
     assert compatible((get_effect("payload_compliance"),), get_effect("frame_mode"))
+
+
+def test_base_drift_recovers_a_drift_it_was_not_told():
+    """A warm-up settle plus a ramp (the two slow terms of an inertial sensor's error model) is added to
+    the base channel of a seat record; the record's own seat channel gives the drift back, and the seat
+    simulated under the corrected base is the true one within a few per cent of the drift's effect."""
+    rng = np.random.default_rng(64)
+    n = 6000                                                   # 30 s
+    t = np.arange(n) / FS
+    base = np.convolve(rng.standard_normal(n), np.ones(10) / 10, "same") * 4.0
+    full = blind.truth_baseline("seat", np.random.default_rng(0))
+    seat_true = simulate_effect(NONE, full, None, base, FS)["seat_acc"][0]
+    drift = -0.08 * np.exp(-t / 8.0) + 0.004 * t               # m/s^2
+    est = estimated_drift(base + drift, seat_true, FS, 0.1)
+    assert np.sqrt(np.mean((est - drift)[200:-200] ** 2)) < 0.1 * np.sqrt(np.mean(drift ** 2))
+    fault = FAULTS["base_drift"]
+    fixed = simulate_effect(NONE, full, None, fault.apply(base + drift, FS, np.array([0.1]), seat_true), FS)
+    raw = simulate_effect(NONE, full, None, base + drift, FS)
+    err = lambda r: np.sqrt(np.mean((r["seat_acc"][0] - seat_true)[200:] ** 2))   # noqa: E731
+    assert err(fixed) < 0.1 * err(raw)
 
 
 # ----- the bootstrap ----------------------------------------------------------------------------

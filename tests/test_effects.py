@@ -95,7 +95,7 @@ def test_batch_split_and_threads_do_not_change_results(base_acc):
     n = 70
     full = np.repeat(seat_defaults(), n, axis=0) * rng.uniform(0.85, 1.15, (n, len(NAMES)))
     full[:, 0] = 65.0
-    E = np.column_stack([rng.uniform(5, 40, n), rng.uniform(0.5e-3, 3e-3, n)])
+    E = np.column_stack([rng.uniform(5, 40, n), rng.uniform(0.5e-3, 3e-3, n), rng.uniform(0.0, 500.0, n)])
     whole = simulate_effect(eff, full, E, base_acc, 200.0, threads=1)["seat_acc"]
     threaded = simulate_effect(eff, full, E, base_acc, 200.0, threads=2)["seat_acc"]
     parts = np.vstack([simulate_effect(eff, full[s], E[s], base_acc, 200.0, threads=1)["seat_acc"]
@@ -171,7 +171,7 @@ def test_payload_compliance_conserves_the_static_mass(base_acc):
     t = np.arange(4000) / 200.0
     slow = 0.05 * np.sin(2 * np.pi * 0.3 * t)                   # far below every resonance
     ref = simulate_effect(NONE, full, None, slow, 200.0)["seat_acc"][0, 1000:]
-    pay = simulate_effect(get_effect("payload_compliance"), full, np.array([[0.7, 6.0, 0.2]]), slow, 200.0)
+    pay = simulate_effect(get_effect("payload_compliance"), full, np.array([[0.7, 6.0, 0.2, 0.0]]), slow, 200.0)
     np.testing.assert_allclose(pay["seat_acc"][0, 1000:], ref, rtol=0, atol=0.02 * np.max(np.abs(ref)))
 
 

@@ -127,7 +127,7 @@ def _by_hand(name, s, q, c, p, fs):
         return [dx, dv, dy - du], acc, x, v
     if name == "payload_compliance":
         w = 2.0 * math.pi * p[1]
-        rel = w * w * s[3] + 2.0 * p[2] * w * s[4]
+        rel = w * w * s[3] / max(1.0 + p[3] * s[3], 0.25) + 2.0 * p[2] * w * s[4]
         a = (acc + p[0] * rel) / (1.0 - p[0])
         return [dx, a - q, dy, s[4], -rel - a], a, x, v
     if name == "frame_mode":
@@ -148,8 +148,9 @@ def _by_hand(name, s, q, c, p, fs):
         r = v / p[1]
         force = p[0] * math.exp(-r * r) * _sat(v * fs)
     elif name == "hysteresis":
-        force = p[0] * s[3]
-        extra = [(v - s[3] * abs(v)) / p[1]]
+        slip = v - s[3] * abs(v)
+        force = p[0] * s[3] + p[2] * slip
+        extra = [slip / p[1]]
     elif name == "coulomb_friction":
         force = p[0] * _sat(v * fs)
     elif name == "cubic_stiffness":
@@ -192,8 +193,11 @@ def _rk4_by_hand(name, n_states, base, fs_hz, c, p, fs, n_sub=4):
 
 # parameters off the truth ranges, for the forms' other branches: a damped progressive stop with one
 # clearance 2x the other (the short record's travel, -3.1 to +6.2 mm, reaches both), and a gas-law spring driven
-# into its clamp (1 - b x held at 0.1 beyond x = 0.9 K_s1 / k_2 = 2.6 mm; travel reaches 4 mm)
-_OTHER_BRANCHES = {"end_stop": (0.002, 8e4, 2.0, 1.5, 8.0), "asymmetric_stiffness": (6e6,)}
+# into its clamp (1 - b x held at 0.1 beyond x = 0.9 K_s1 / k_2 = 2.6 mm; travel reaches 4 mm), Dahl hysteresis
+# with LuGre's pre-sliding damping, and a hardening cushion driven into its clamp (1 + h u held at 1/4 beyond
+# u = -0.5 mm; the payload's u reaches -1.4 mm)
+_OTHER_BRANCHES = {"end_stop": (0.002, 8e4, 2.0, 1.5, 8.0), "asymmetric_stiffness": (6e6,),
+                   "hysteresis": (30.0, 1.5e-3, 400.0), "payload_compliance": (0.6, 3.0, 0.1, 1500.0)}
 
 
 @pytest.mark.parametrize("name, params", [(n, None) for n in sorted(EFFECTS)]
@@ -289,22 +293,23 @@ def test_end_stop_with_frame_mode_matches_an_independent_solve():
 
 
 def test_hysteresis_with_payload_matches_an_independent_solve():
-    """Linear seat with Dahl hysteresis carrying a compliant payload (fraction phi on f_p, zeta_p):
-      a_s  = -(K_s1 x + C_s v + F_h z) / m,   z' = (v - z |v|) / delta
-      rel  = w_p^2 u + 2 zeta_p w_p u'        payload spring + damper per unit payload mass
+    """Linear seat with Dahl hysteresis and LuGre's pre-sliding damping, carrying a compliant, hardening
+    payload (fraction phi on f_p, zeta_p, hardening h):
+      a_s  = -(K_s1 x + C_s v + F_h z + c_p s) / m,   s = v - z |v|,   z' = s / delta
+      rel  = w_p^2 u / max(1 + h u, 1/4) + 2 zeta_p w_p u'     payload spring + damper per unit payload mass
       a_pan = (a_s + phi rel) / (1 - phi),    u'' = -rel - a_pan,   v' = a_pan - q''."""
     lin = get_baseline("seat_linear")
     full = lin.full([[18e3, 300.0]])
     m, k1, cs = 65.0, 18e3, 300.0
-    f_h, delta = 30.0, 1.5e-3
-    phi, f_p, zeta_p = 0.5, 6.0, 0.25
+    f_h, delta, c_p = 30.0, 1.5e-3, 400.0
+    phi, f_p, zeta_p, hard = 0.5, 6.0, 0.25, 1000.0
     base = band_noise(3.0, 2.0, seed=9)
     q = _interp(base, FS_HZ)
     wp = 2 * np.pi * f_p
 
     def pan(x, v, z, u, ud):
-        a = -(k1 * x + cs * v + f_h * z) / m
-        rel = wp * wp * u + 2 * zeta_p * wp * ud
+        a = -(k1 * x + cs * v + f_h * z + c_p * (v - z * abs(v))) / m
+        rel = wp * wp * u / max(1.0 + hard * u, 0.25) + 2 * zeta_p * wp * ud
         return (a + phi * rel) / (1 - phi), rel
 
     def f(t, s):
@@ -314,9 +319,10 @@ def test_hysteresis_with_payload_matches_an_independent_solve():
 
     t = np.arange(base.size) / FS_HZ
     sol = solve_ivp(f, (0, t[-1]), np.zeros(6), "DOP853", t_eval=t, rtol=1e-10, atol=1e-13, max_step=1 / FS_HZ)
+    assert np.min(sol.y[4]) < -0.75 / hard          # the cushion is pressed into its clamp (1 + h u = 1/4)
     ref_acc = np.array([pan(*s[[0, 1, 3, 4, 5]])[0] for s in sol.y.T])
     r = simulate_effects([get_effect("payload_compliance"), get_effect("hysteresis")], full,
-                         [np.array([[phi, f_p, zeta_p]]), np.array([[f_h, delta]])], base, FS_HZ,
+                         [np.array([[phi, f_p, zeta_p, hard]]), np.array([[f_h, delta, c_p]])], base, FS_HZ,
                          outputs=EFFECT_OUTPUTS)
     rel = lambda a, b: np.sqrt(np.mean((a - b) ** 2) / np.mean(b ** 2))   # noqa: E731
     assert rel(r["seat_acc"][0], ref_acc) < 2e-3

@@ -10,10 +10,16 @@ Each fault acts on the simulated model the way the fault acts on the measurement
                   filter on one channel only): seat_read(t) = seat_true(t - tau). Applied as a
                   band-limited fractional delay (a phase shift of the FFT of the zero-padded record),
                   not an integer shift: skews are often fractions of a sample.
-- ``base_drift``  the base accelerometer reads a slow additive drift d(t) = d0 + d1 t (offset and
-                  thermal drift over the record): the seat moved under base_read - d(t), so the
-                  candidate drives the model with that. Real drift is not a straight line; offset plus
-                  slope is the first two terms of any slow drift over one record.
+- ``base_drift``  the base accelerometer reads a slow additive drift d(t) (offset, warm-up, bias
+                  random walk): the seat moved under base_read - d(t), so the candidate drives the
+                  model with that. A drift is neither a straight line nor the same in two records, so
+                  it is not fitted as numbers that would carry from the train records to the holdout:
+                  each record's d(t) is estimated from that record, as what its base channel holds
+                  below f_d that its seat channel does not. Far below the seat's resonance the seat
+                  moves with the base (transmissibility 1 + (f / f_n)^2 ..., 1.04 at 0.3 Hz on a
+                  1.5 Hz seat), so there the difference of the two channels is the drift. The one
+                  fitted parameter is f_d; a prediction without a measured seat channel (a proposed
+                  test) has no drift to remove.
 
 Parameters follow ``EffectParameter`` (name, SI unit, default, bounds, off value); at the off values a
 fault reproduces the baseline exactly.
@@ -31,7 +37,8 @@ from .base import EffectParameter, HasParameters
 class Fault(HasParameters):
     """A measurement fault: ``parameters`` as an effect's; ``acts_on`` is "seat_output" (applied to
     the simulated seat acceleration, ``apply(seat, fs_hz, params) -> seat``) or "base_input"
-    (``apply(base_acc, fs_hz, params) -> base_acc`` the model is driven with)."""
+    (``apply(base_acc, fs_hz, params) -> base_acc`` the model is driven with; with ``reads_seat``,
+    ``apply(base_acc, fs_hz, params, seat_read)``, seat_read the record's measured seat channel or None)."""
 
     name: str
     description: str
@@ -41,6 +48,7 @@ class Fault(HasParameters):
     regime_hint: str = ""
     stage: str = "fault"
     states: tuple = ()
+    reads_seat: bool = False      # a base_input fault estimated from the record's own seat channel
 
     def applies_to(self, baseline) -> tuple[bool, str]:
         return True, ""
@@ -68,10 +76,25 @@ def _skew(seat, fs_hz, p):
     return fractional_delay(seat, fs_hz, p[:, 0])
 
 
-def _drift(base_acc, fs_hz, p):
-    """The base the seat moved under: read minus d0 + d1 t (one row of parameters)."""
-    t = np.arange(base_acc.size) / fs_hz
-    return base_acc - (p[0] + p[1] * t)
+def estimated_drift(base_acc, seat_read, fs_hz, f_d_hz):
+    """d(t) [m/s^2]: base_acc - seat_read below ``f_d_hz``: its least-squares line (offset and slope,
+    a drift's first two terms) plus the rest low-passed by a 2nd-order Butterworth run forward and back
+    (no phase lag), padded by reflection. The line is taken out first because padding around a record's
+    end sample, which carries the channels' fast content, would put that sample's value into the drift."""
+    from scipy.signal import butter, sosfiltfilt
+    diff = np.asarray(base_acc, dtype=float) - np.asarray(seat_read, dtype=float)
+    t = np.arange(diff.size) / fs_hz
+    line = np.polyval(np.polyfit(t, diff, 1), t)
+    sos = butter(2, f_d_hz, fs=fs_hz, output="sos")
+    pad = min(diff.size - 1, int(3.0 * fs_hz / f_d_hz))
+    return line + sosfiltfilt(sos, diff - line, padtype="even", padlen=pad)
+
+
+def _drift(base_acc, fs_hz, p, seat_read=None):
+    """The base the seat moved under: read minus the record's estimated drift (one row of parameters)."""
+    if seat_read is None or not p[0] > 0.0:
+        return base_acc
+    return base_acc - estimated_drift(base_acc, seat_read, fs_hz, float(p[0]))
 
 
 GAIN_ERROR = Fault(
@@ -83,10 +106,11 @@ TIME_SKEW = Fault(
     (EffectParameter("seat_delay_s", "s", 0.0, -0.02, 0.02, 0.0, "delay of the seat channel behind the base channel"),),
     "seat_output", _skew, regime_hint="a residual growing with frequency (phase error 2 pi f tau)")
 BASE_DRIFT = Fault(
-    "base_drift", "base accelerometer drift (offset and slope added to the base channel)",
-    (EffectParameter("drift_offset_m_s2", "m/s^2", 0.0, -0.5, 0.5, 0.0, "offset of the base channel at t = 0"),
-     EffectParameter("drift_rate_m_s3", "m/s^3", 0.0, -0.02, 0.02, 0.0, "slope of the base channel's drift")),
-    "base_input", _drift, regime_hint="below 0.1 Hz (a slow offset between measured and simulated seat)")
+    "base_drift", "base accelerometer drift (a slow error on the base channel, estimated per record)",
+    (EffectParameter("drift_band_hz", "Hz", 0.1, 0.02, 0.3, 0.0,
+                     "the base channel's content below this that the seat channel lacks is drift", log=True),),
+    "base_input", _drift, regime_hint="below 0.3 Hz (a slow offset between measured and simulated seat)",
+    reads_seat=True)
 
 FAULTS = {f.name: f for f in (GAIN_ERROR, TIME_SKEW, BASE_DRIFT)}
 FAULT_NAMES = tuple(FAULTS)

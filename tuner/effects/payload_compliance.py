@@ -3,9 +3,13 @@
 A fraction phi of the mass m rides on the pan through a spring-damper of natural frequency f_p and
 damping ratio zeta_p (relative to the pan); the rest, m (1 - phi), is the pan itself. Extra states:
 u = payload minus pan displacement [m] and its rate [m/s]. The pan accelerometer reads
-a = (-F_susp/m + phi (w^2 u + 2 zeta w u')) / (1 - phi), w = 2 pi f_p. Shows as a gap around and
-above f_p (a notch-and-peak pattern). Off: phi = 0 (then the payload states are driven but carry
-no force).
+a = (-F_susp/m + phi rel) / (1 - phi), rel = w^2 u / max(1 + h u, 1/4) + 2 zeta w u', w = 2 pi f_p.
+h [1/m] is a foam cushion's hardening: the spring stiffens as the cushion is compressed (u < 0)
+towards its densification at u = -1/h and softens towards lift-off (the polynomial elastic term of
+R. Deng, P. Davies and A. K. Bajaj (2003), J. Sound and Vibration 262(3), 391-417, written as a
+secant w^2 / (1 + h u) that never turns back; held at 4 w^2 near densification). h = 0: the linear
+spring of sandbags. Shows as a gap around and above f_p (a notch-and-peak pattern). Off: phi = 0
+(then the payload states are driven but carry no force).
 """
 from __future__ import annotations
 
@@ -24,13 +28,18 @@ PARAMETERS = (
                     log=True, truth=(8.0, 5.0)),
     EffectParameter("zeta_payload", "-", 0.25, 0.02, 1.0, 0.25, "damping ratio of the payload compliance",
                     log=True, truth=(0.3, 0.2)),
+    EffectParameter("hardening_per_m", "1/m", 0.0, 0.0, 200.0, 0.0,
+                    "stiffening of the cushion with compression (1 / the compression left to densification; "
+                    "0: linear)", truth=(0.0, 0.0), shape=True),     # tuner.datasets.blind's payloads are sandbags
 )
+MIN_SECANT_SHARE = 0.25     # 1 + h u is held at this near densification: the spring at most 4x stiffer
 
 
 @nb.njit(inline="always")
-def hook(acc, u, u_rate, phi, f_payload, zeta):
+def hook(acc, u, u_rate, phi, f_payload, zeta, hardening):
     w = 2.0 * math.pi * f_payload
-    rel = w * w * u + 2.0 * zeta * w * u_rate     # payload spring + damper force per unit payload mass
+    spring = w * w * u / max(1.0 + hardening * u, MIN_SECANT_SHARE)
+    rel = spring + 2.0 * zeta * w * u_rate        # payload spring + damper force per unit payload mass
     a = (acc + phi * rel) / (1.0 - phi)
     return a, u_rate, -rel - a
 
@@ -40,7 +49,8 @@ def fastest_rate(coef, eff, fscale):
     pan = 1.0 / np.maximum(1.0 - eff[:, 0], 1e-12)            # m / m_pan
     w = 2 * np.pi * eff[:, 1]
     mech = np.sqrt(np.abs(k_s1 + k_b) * inv_m * pan) + c_s * inv_m * pan
-    payload = w * np.sqrt(pan) + 2 * eff[:, 2] * w * pan
+    stiffest = np.where(eff[:, 3] > 0.0, 1.0 / MIN_SECANT_SHARE, 1.0)   # tangent w^2 / (1 + h u)^2, sqrt
+    payload = w * stiffest * np.sqrt(pan) + 2 * eff[:, 2] * w * pan
     friction = f_0 * inv_m * fscale * pan
     return np.maximum.reduce([mech, payload, friction])
 

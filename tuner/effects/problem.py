@@ -133,7 +133,8 @@ class EffectProblem(ParameterSpace):
             i, s = task
             rec = records[i]
             return i, s, simulate_candidate(self.effect, full[s], eff[s], rec.base_acc, rec.fs_hz, outputs=outputs,
-                                            threads=threads, baseline=self.baseline)
+                                            threads=threads, baseline=self.baseline,
+                                            seat_read=getattr(rec, "seat_acc", None))
 
         parts = backend.map(run, tasks)
         sims = [{o: np.empty((len(full), rec.base_acc.size)) for o in outputs} | {"_unstable": np.zeros(len(full), bool)}

@@ -73,7 +73,8 @@ def compatible(members, extra) -> bool:
     return True
 
 
-def simulate_candidate(candidate, full, eff, base_acc, fs_hz, outputs=("seat_acc",), threads=1, baseline=None):
+def simulate_candidate(candidate, full, eff, base_acc, fs_hz, outputs=("seat_acc",), threads=1, baseline=None,
+                       seat_read=None):
     """Simulate rows (``full`` (N, n) baseline SI in ``baseline.names`` order, ``eff`` (N, n_params) SI)
     of an ``Effect`` or an ``EffectSet`` on ``baseline`` (a ``tuner.effects.baselines.Baseline``; None:
     the 001 seat's kernel, for "seat" and "seat_linear") over one record's ``base_acc``. Returns
@@ -81,6 +82,8 @@ def simulate_candidate(candidate, full, eff, base_acc, fs_hz, outputs=("seat_acc
 
     A set's base-input faults make the input differ per row: rows are grouped by their fault
     parameters (a Jacobian varies them in two rows only) and each group is one batched call.
+    ``seat_read``: the record's measured seat acceleration, for faults estimated from it (base drift);
+    None when there is none (a proposed test), and those faults then change nothing.
     """
     if baseline is None:
         from .baselines import get_baseline
@@ -103,7 +106,8 @@ def simulate_candidate(candidate, full, eff, base_acc, fs_hz, outputs=("seat_acc
         base = base_acc
         col = 0
         for m, _ in inputs:
-            base = m.apply(base, fs_hz, row[col:col + m.n_params])
+            fault_p = row[col:col + m.n_params]
+            base = m.apply(base, fs_hz, fault_p, seat_read) if m.reads_seat else m.apply(base, fs_hz, fault_p)
             col += m.n_params
         r = baseline.simulate([m for m, _ in physical], full[sel], [p[sel] for _, p in physical], base, fs_hz,
                               outputs=need, threads=threads)
