@@ -265,6 +265,20 @@ def test_bad_maps_name_map_key_and_fix(tmp_path, text, key, fragment):
     assert f"{rmap} (key {key})" in message and fragment in message and "Fix:" in message
 
 
+def test_a_missing_mapped_channel_is_not_offered_another_signals_column(tmp_path):
+    """The seat column is missing; the nearest name in the file is the base channel's, which the map
+    gives to base_acc: the message must not propose it for the seat."""
+    path = tmp_path / "rec.csv"
+    pd.DataFrame({"Zeit [s]": SIG["time"], "Boden Z [g]": SIG["base_acc"] / G}).to_csv(path, index=False)
+    rmap = write_map(tmp_path / "m.toml", '[columns]\ntime = "Zeit [s]"\nbase_acc = "Boden Z [g]"\n'
+                                         'seat_acc = "Sitz Z [g]"\n[units]\nbase_acc = "g"\nseat_acc = "g"\n')
+    with pytest.raises(TunerInputError) as info:
+        load_recording(path, require="seat_acc", recording_map=rmap)
+    message = str(info.value)
+    assert "'Sitz Z [g]' is not in" in message and "columns.seat_acc" in message
+    assert "Did you mean 'Boden Z [g]'" not in message and "seat_acc = 'Boden Z [g]'" not in message
+
+
 def test_channels_of_different_lengths_are_refused(tmp_path):
     base = tmp_path / "base.csv"
     pd.DataFrame({"time": SIG["time"], "base_acc": SIG["base_acc"]}).to_csv(base, index=False)

@@ -249,7 +249,10 @@ def _find_channels(table, rmap, signals, required, source, file_has_time) -> dic
             if label not in table.names:
                 if name == "time" and not file_has_time:
                     continue
-                close = difflib.get_close_matches(label, [n for n in table.names if n], n=1, cutoff=0.5)
+                # a name another signal is mapped to is not what was meant (the base channel for the seat)
+                taken = {other for key, other in rmap.columns.items() if key != name}
+                close = difflib.get_close_matches(label, [n for n in table.names if n and n not in taken], n=1,
+                                                  cutoff=0.5)
                 listing = ", ".join(repr(n) for n in table.names[:12] if n)
                 raise RecordingError(f"the mapped {table.kind} {label!r} is not in {source} (found {listing})."
                                      + (f" Did you mean {close[0]!r}?" if close else ""),

@@ -159,7 +159,8 @@ def _refuse_missing_mapped(lines, start, wanted, rmap, source):
     for signal, label in wanted.items():
         if label not in fields:
             import difflib
-            close = difflib.get_close_matches(label, fields, n=1, cutoff=0.5)
+            taken = {other for key, other in wanted.items() if key != signal}    # mapped to another signal
+            close = difflib.get_close_matches(label, [f for f in fields if f not in taken], n=1, cutoff=0.5)
             hint = f" Did you mean {close[0]!r}?" if close else ""
             raise RecordingError(
                 f"the mapped column {label!r} is not in {source}: no line among the first "
