@@ -108,6 +108,27 @@ def test_base_drift_recovers_a_drift_it_was_not_told():
     assert err(fixed) < 0.1 * err(raw)
 
 
+def test_travel_coverage_names_the_holdout_record_train_cannot_reach():
+    """Peaks of sine travels of known amplitude: a holdout at 20 mm against train at most 12 mm is
+    named with the record to move; one at 14 mm (1.17x, within coverage_ratio 1.25) is not."""
+    from tuner.analysis.diagnosis.coverage import travel_coverage
+    t = np.arange(4000) / FS
+    zeros = np.zeros_like(t)
+
+    def rec(name, amp_mm):
+        return Recording(t, zeros, zeros, 1e-3 * amp_mm * np.sin(2 * np.pi * 1.3 * t), source=f"{name}.csv")
+
+    opt = DiagnosisOptions()
+    train = [rec("smooth", 10.0), rec("rough_slow", 12.0)]
+    far = travel_coverage(train, [rec("mild", 11.0), rec("rough_fast", 20.0)], FS, 200, opt)
+    assert far["beyond"] == ["rough_fast"]
+    assert math.isclose(far["train_peak_mm"]["rough_slow"], 12.0, rel_tol=2e-3)
+    assert "rough_fast peaks at 20.0 mm" in far["sentence"] and "at most 12.0 mm (rough_slow)" in far["sentence"]
+    assert "move rough_fast into train" in far["sentence"]
+    near = travel_coverage(train, [rec("mild", 11.0), rec("rougher", 14.0)], FS, 200, opt)
+    assert near["beyond"] == [] and near["sentence"] == ""
+
+
 # ----- the bootstrap ----------------------------------------------------------------------------
 def test_the_bootstrap_tells_a_better_model_from_an_equal_one():
     rng = np.random.default_rng(62)

@@ -108,6 +108,10 @@ class DiagnosisOptions:
     min_excess_shrink: float = option(0.8, _FRACTION, "-",
                                       "a candidate qualifies when it removes this share of the excess gap: the "
                                       "true effect removed 98-100 %, the best look-alike up to 71 %")
+    coverage_ratio: float = option(1.25, _RATIO_ABOVE_ONE, "-",
+                                   "the report warns when a holdout record's peak travel exceeds every train "
+                                   "record's by this factor: what acts only out there (stops) cannot be fitted "
+                                   "on train")
     # the ladder (several effects) and how sure
     max_effects: int = option(3, Interval(1, 3, "both", integer=True), "-",
                               "most effects and faults in one verdict (the forward selection's rungs)")

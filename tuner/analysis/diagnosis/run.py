@@ -16,6 +16,7 @@ from ...effects.problem import EffectProblem, fit
 from ...errors import TunerInputError
 from ...parallel import SerialBackend, make_backend
 from .candidates import fit_candidate, score_candidate
+from .coverage import travel_coverage
 from .ladder import band_gaps, climb
 from .propose import propose_test
 from .resample import BlockResampler
@@ -169,6 +170,9 @@ def run_diagnosis(train, holdout, *, model: str = "seat", seed: int = DEFAULT_SE
 
     # 5. the verdict, the ladder's numbers per band, the separating test
     verdict = decide(results, ladder, base_gap, floor_gap, opt)
+    verdict["travel_coverage"] = travel_coverage(train, holdout, fs, k, opt)
+    if verdict["effect"] == "unexplained" and verdict["travel_coverage"]["sentence"]:   # a reason it may be
+        verdict["summary"] += " " + verdict["travel_coverage"]["sentence"]
     bands = band_table(fs, opt)
     for entry, rung in zip(verdict["effects"], ladder.rungs):
         entry["per_band_gap"] = dict(zip(map(float, bands.centre_hz), band_gaps(rung.raw["sims"], holdout, fs, k, bands, opt)))
