@@ -129,6 +129,20 @@ def test_travel_coverage_names_the_holdout_record_train_cannot_reach():
     assert near["beyond"] == [] and near["sentence"] == ""
 
 
+def test_coulomb_friction_with_stiction_is_phrased_as_one_friction_law():
+    from types import SimpleNamespace
+
+    from tuner.analysis.diagnosis.phrases import ladder_sentence
+    rung = dict(gap_after=0.01, cumulative_shrink_pct=90.0, excess_shrink_pct=95.0, share_of_left_pct=90.0,
+                ambiguous_with=[])
+    final = SimpleNamespace(params={"F_coulomb_N": {"value": 20.0, "unit": "N"}})
+    both = [dict(rung, effect="coulomb_friction"), dict(rung, effect="stiction")]
+    text = ladder_sentence(both, 0.1, 0.001, final, "stop", DiagnosisOptions())
+    assert "coulomb_friction and stiction are one element here: a Stribeck friction" in text
+    alone = ladder_sentence(both[:1], 0.1, 0.001, final, "stop", DiagnosisOptions())
+    assert "one element" not in alone
+
+
 # ----- the bootstrap ----------------------------------------------------------------------------
 def test_the_bootstrap_tells_a_better_model_from_an_equal_one():
     rng = np.random.default_rng(62)

@@ -209,4 +209,16 @@ def ladder_sentence(ladder, base_gap, floor_gap, final, stop, opt: DiagnosisOpti
             text += (f" {r['effect']} cannot be told apart from {', '.join(r['ambiguous_with'])} on this holdout "
                      f"(bootstrap of its segments); it is named for fewer added parameters (or, at equal count, the "
                      f"lower gap), and a separating test is proposed.")
+    named = {r["effect"] for r in ladder}
+    for pair, law in ONE_ELEMENT.items():
+        if set(pair) <= named:
+            text += f" {' and '.join(pair)} are one element here: {law}."
     return text + f" The ladder stopped: {stop}."
+
+
+# library names that, named together, describe one physical element (the later one refines the first)
+ONE_ELEMENT = {
+    ("coulomb_friction", "stiction"): "a Stribeck friction, a Coulomb level with static friction above it that "
+                                      "fades above the Stribeck velocity (stiction is the excess over a Coulomb "
+                                      "level, which this baseline lacks)",
+}
