@@ -37,8 +37,8 @@ from .base import EffectParameter, HasParameters
 class Fault(HasParameters):
     """A measurement fault: ``parameters`` as an effect's; ``acts_on`` is "seat_output" (applied to
     the simulated seat acceleration, ``apply(seat, fs_hz, params) -> seat``) or "base_input"
-    (``apply(base_acc, fs_hz, params) -> base_acc`` the model is driven with; with ``reads_seat``,
-    ``apply(base_acc, fs_hz, params, seat_read)``, seat_read the record's measured seat channel or None)."""
+    (``apply(base_acc, fs_hz, params, seat_read) -> base_acc`` the model is driven with; ``seat_read``:
+    the record's measured seat channel, from which such a fault may be estimated, or None)."""
 
     name: str
     description: str
@@ -48,7 +48,6 @@ class Fault(HasParameters):
     regime_hint: str = ""
     stage: str = "fault"
     states: tuple = ()
-    reads_seat: bool = False      # a base_input fault estimated from the record's own seat channel
 
     def applies_to(self, baseline) -> tuple[bool, str]:
         return True, ""
@@ -82,12 +81,13 @@ def estimated_drift(base_acc, seat_read, fs_hz, f_d_hz):
     (no phase lag), padded by reflection. The line is taken out first because padding around a record's
     end sample, which carries the channels' fast content, would put that sample's value into the drift."""
     from scipy.signal import butter, sosfiltfilt
+
+    from ..signals.processing import detrend_linear
     diff = np.asarray(base_acc, dtype=float) - np.asarray(seat_read, dtype=float)
-    t = np.arange(diff.size) / fs_hz
-    line = np.polyval(np.polyfit(t, diff, 1), t)
+    rest = detrend_linear(diff)
     sos = butter(2, f_d_hz, fs=fs_hz, output="sos")
     pad = min(diff.size - 1, int(3.0 * fs_hz / f_d_hz))
-    return line + sosfiltfilt(sos, diff - line, padtype="even", padlen=pad)
+    return (diff - rest) + sosfiltfilt(sos, rest, padtype="even", padlen=pad)
 
 
 def _drift(base_acc, fs_hz, p, seat_read=None):
@@ -109,8 +109,7 @@ BASE_DRIFT = Fault(
     "base_drift", "base accelerometer drift (a slow error on the base channel, estimated per record)",
     (EffectParameter("drift_band_hz", "Hz", 0.1, 0.02, 0.3, 0.0,
                      "the base channel's content below this that the seat channel lacks is drift", log=True),),
-    "base_input", _drift, regime_hint="below 0.3 Hz (a slow offset between measured and simulated seat)",
-    reads_seat=True)
+    "base_input", _drift, regime_hint="below 0.3 Hz (a slow offset between measured and simulated seat)")
 
 FAULTS = {f.name: f for f in (GAIN_ERROR, TIME_SKEW, BASE_DRIFT)}
 FAULT_NAMES = tuple(FAULTS)

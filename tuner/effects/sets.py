@@ -106,8 +106,7 @@ def simulate_candidate(candidate, full, eff, base_acc, fs_hz, outputs=("seat_acc
         base = base_acc
         col = 0
         for m, _ in inputs:
-            fault_p = row[col:col + m.n_params]
-            base = m.apply(base, fs_hz, fault_p, seat_read) if m.reads_seat else m.apply(base, fs_hz, fault_p)
+            base = m.apply(base, fs_hz, row[col:col + m.n_params], seat_read)
             col += m.n_params
         r = baseline.simulate([m for m, _ in physical], full[sel], [p[sel] for _, p in physical], base, fs_hz,
                               outputs=need, threads=threads)
