@@ -20,7 +20,9 @@ records of 40 s, a compound) measures where the time goes.
 
 Scores per case: ``exact`` (the named set equals the expected library names), ``acceptable`` (each
 truth element covered by one name from its acceptable set, no other name), ``truth among ambiguous``
-(the named set plus every ``ambiguous_with`` covers every element).
+(the named set plus every ``ambiguous_with`` covers every element). The confusion of effect sets
+(``render_independent.confusion``): per truth element, what the verdict named for it, and the names
+no truth element allows.
 
 Fails (a FAIL line) when: fewer than 85 % of the compound cases are named exactly; any case with a
 baseline gap of 3x the noise floor or more gets ``none``; fewer than 7/8 of the other-form singles

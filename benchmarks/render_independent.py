@@ -34,6 +34,63 @@ def _mark(r) -> str:
         "truth among ambiguous" if r["ambiguous"] and r["truth_among_ambiguous"] else "**wrong**")
 
 
+def confusion(res) -> tuple[dict, Counter]:
+    """The confusion of effect sets, per truth element: {expected library name: Counter(what the
+    verdict named for it)}, and a Counter of the names the verdict gave that no truth element allows.
+
+    An element's expected name is the one of the case's expected names its acceptable set holds;
+    what the verdict named for it is every named name in its acceptable set that is not another
+    element's expected name ('missed' when none, 'unexplained' or 'none' when the verdict was that)."""
+    table, extra = {}, Counter()
+    for r in res:
+        acceptable = r["acceptable_names"]
+        if not acceptable:
+            continue
+        explained = r["verdict"] not in ("none", "unexplained")
+        named = set(r["named"]) if explained else set()
+        keys = {element: _expected_name(element, ok, r) for element, ok in acceptable.items()}
+        for element, ok in acceptable.items():
+            key = keys[element]
+            # a name that is another element's expected name is that element's (free play is also
+            # acceptable for a digressive damper, but in a case with both it names the free play)
+            theirs = {k for e, k in keys.items() if e != element} - {key}
+            got = sorted((named & set(ok)) - theirs)
+            label = " + ".join(got) if got else ("missed" if explained else r["verdict"])
+            table.setdefault(key, Counter())[label] += 1
+        allowed = set().union(*[set(v) for v in acceptable.values()])
+        extra.update(named - allowed)
+    return table, extra
+
+
+def _expected_name(element, ok, r) -> str:
+    """A truth element's expected library name: its form's (``truths.forms``), a rig term's
+    (``truths.rig_cases.EXPECTED``), a fault's own; else the one expected name its acceptable set holds."""
+    from truths.forms import FORMS
+    from truths.rig_cases import EXPECTED
+    if element in FORMS:
+        return FORMS[element].expected_for(r["baseline"])
+    if element in EXPECTED and EXPECTED[element][0]:
+        return EXPECTED[element][0]
+    hit = sorted(set(r["expected"]) & set(ok))
+    return hit[0] if hit else element
+
+
+def _confusion_lines(res) -> list:
+    table, extra = confusion(res)
+    lines = ["## Confusion of effect sets", "",
+             "Per truth element, by its expected library name: what the verdict named for it (names from the "
+             "element's acceptable set; `missed`: the verdict named others only). All groups but the nulls.", "",
+             "| truth element (expected name) | elements | named for it |", "|---|---:|---|"]
+    for key in sorted(table):
+        c = table[key]
+        lines.append(f"| `{key}` | {sum(c.values())} | "
+                     + ", ".join(f"`{n}` {k}" if n not in ("missed", "unexplained", "none") else f"{n} {k}"
+                                 for n, k in c.most_common()) + " |")
+    lines += ["", "Named with no truth element that allows them: "
+              + (", ".join(f"`{n}` {k}" for n, k in extra.most_common()) or "none") + ".", ""]
+    return lines
+
+
 def render(p: dict) -> str:
     res = p["cases"]
     t = p["timing"]
@@ -78,7 +135,8 @@ def render(p: dict) -> str:
         lines.append(f"| {r['group']} | {r['case']} | {', '.join(f'`{e}`' for e in r['expected']) or '`none`'} | "
                      f"{_names(r)} | {_mark(r)} | {r['gap_over_noise']:.1f} | {r['excess_shrink_pct']:.0f} | {ptxt} | "
                      f"{r['diagnosis_s']:.0f} |")
-    lines += ["", "Why each ladder stopped, and the best single candidates (excess removed alone):", ""]
+    lines += ["", *_confusion_lines(res)]
+    lines += ["Why each ladder stopped, and the best single candidates (excess removed alone):", ""]
     for r in res:
         singles = ", ".join(f"{n} {x:.0f} %" for n, x in r["singles"])
         lines.append(f"- {r['case']}: {r['stop']}. Singles: {singles}.")

@@ -13,12 +13,20 @@ most. Climbing stops when
   ``min_rung_gain_floors`` noise floors: the rule is stated in the noise floor and the resampling
   spread, not as a share of what is left (in the benchmark, true second effects removed 32-80 % of
   what was left and look-alikes 26-51 %: no share separates them), or
+- the best next candidate makes the swapped split (``split.py``) worse beyond its spread, or
 - ``max_effects`` rungs are reached.
 
 Ambiguity: at each rung, the candidates whose gap the bootstrap cannot tell apart from the best
 one are tied; the tied candidate with the fewest added parameters is taken (then the lowest gap),
-and the others are reported as ``ambiguous_with`` -- not a silent parsimony pick. A rung's
-``confidence`` is the share of resamples in which its candidate has the lowest gap of its rung.
+and the others are reported as ``ambiguous_with`` -- not a silent parsimony pick. So are those of
+the best one's nearest rivals that the swapped split (``split.py``: train and holdout in each
+other's roles) ranks above it beyond its spread (the order flips with the records fitted); they are
+flagged, not picked: when the first version let them into the parsimony pick, a development case
+took time skew (1 parameter, the swapped split's favourite) over an end stop that the holdout ranked
+clearly first, and the ladder stopped one rung short. A rung's ``confidence``
+is the share of holdout resamples in which its candidate has the lowest gap of its rung; its
+``swapped["confidence"]`` the same on the swapped split, among the candidates checked there. A rung
+that makes the swapped split worse beyond its spread stops the ladder.
 """
 from __future__ import annotations
 
@@ -43,6 +51,7 @@ class Rung:
     tried: dict                   # added name -> holdout gap [-] of every candidate of the rung
     improvement_interval: tuple   # central resample_level interval of gap_before - gap_after [-]
     pool: tuple = ()              # (added name, raw, result) of every candidate of the rung
+    swapped: dict | None = None   # the swapped split: gain [-], interval [-], confidence, gaps of the checked
 
     @property
     def gap_after(self) -> float:
@@ -57,12 +66,13 @@ class Climb:
 
 
 def climb(singles, fit_next, score, resampler, base_sims, base_gap, floor_gap, opt: DiagnosisOptions,
-          refloor=None) -> Climb:
+          refloor=None, swapped=None) -> Climb:
     """Forward selection. ``singles``: [(raw, result)] of the one-candidate fits; ``fit_next(rung_index,
     members, start_raw, candidates)`` -> raws of members + each candidate fitted from ``start_raw``;
     ``score(raw)`` -> CandidateResult; ``base_sims``: the baseline's holdout seat acceleration;
     ``refloor(raws)`` -> the noise floor [-] re-estimated with the rungs' fits (a set that fits
-    better shows more of the sensor noise; see ``noise.py``).
+    better shows more of the sensor noise; see ``noise.py``); ``swapped``: a ``split.SwappedSplit``
+    (None: the holdout bootstrap alone).
 
     Every candidate is tried on every rung: an effect of the truth may not help at all alone while
     another is missing (a Hunt-Crossley stop under an unmodelled foam cushion made the holdout gap
@@ -92,6 +102,14 @@ def climb(singles, fit_next, score, resampler, base_sims, base_gap, floor_gap, o
         boot = resampler.table(named)
         best = min(finite, key=lambda p: p[2].holdout_gap)
         tied = [p for p in finite if p is best or not boot.separated(p[2].effect, best[2].effect)]
+        rivals = sorted((p for p in finite if all(p is not t for t in tied)),
+                        key=lambda p: p[2].holdout_gap)[:opt.split_rivals] if swapped is not None else []
+        reversed_ = []
+        if rivals:
+            swap = swapped.table({p[2].effect: p[1] for p in [best] + rivals})
+            # only a reversed order counts: the train records may not reach where an effect acts (a
+            # stop beyond their travel), so a swapped split that cannot order two candidates says nothing
+            reversed_ = [p for p in rivals if swap.interval(p[2].effect, best[2].effect)[1] < 0.0]
         pick = min(tied, key=lambda p: (added_member(p[1]["effect"]).n_params, p[2].holdout_gap))
         name, raw, res = pick
         left = level_gap - floor_gap
@@ -106,17 +124,45 @@ def climb(singles, fit_next, score, resampler, base_sims, base_gap, floor_gap, o
             out.stop = (f"the best next candidate, {name}, lowers the holdout gap by {removed / floor_gap:.2g} noise "
                         f"floor(s) (a rung must gain {opt.min_rung_gain_floors:g})")
             break
+        confidence = boot.share_best(res.effect, [p[2].effect for p in finite])
+        checked = None
+        if swapped is not None:
+            checked = _swapped_rung(swapped, level_name, level_raw, pick, [best] + rivals)
+            lo_s, hi_s = checked["interval"]
+            if hi_s < 0.0:
+                out.stop = (f"the best next candidate, {name}, makes the model worse when train and holdout swap "
+                            f"roles (improvement {checked['gain']:.3g}, {100 * opt.resample_level:g} % interval "
+                            f"{lo_s:.3g} to {hi_s:.3g})")
+                break
         out.rungs.append(Rung(
             added=name, raw=raw, result=res, gap_before=level_gap, share_of_left_pct=100.0 * removed / left,
-            ambiguous_with=tuple(p[0] for p in tied if p is not pick),
-            confidence=boot.share_best(res.effect, [p[2].effect for p in finite]),
-            tried={p[0]: p[2].holdout_gap for p in finite}, improvement_interval=(lo, hi), pool=tuple(finite)))
+            ambiguous_with=tuple(p[0] for p in tied + reversed_ if p is not pick),
+            confidence=confidence, tried={p[0]: p[2].holdout_gap for p in finite}, improvement_interval=(lo, hi),
+            pool=tuple(finite), swapped=checked))
         level_name, level_sims, level_gap, level_raw = res.effect, raw["sims"], res.holdout_gap, raw
         if refloor is not None:
             floor_gap = min(floor_gap, refloor([rg.raw for rg in out.rungs]))
     else:
         out.stop = f"the most effects a verdict may name ({opt.max_effects}) are in the set"
     return out
+
+
+def _swapped_rung(swapped, level_name, level_raw, pick, checked) -> dict:
+    """The rung on the swapped split: its gain over the level below [-] and the interval of that
+    gain, the added effect's parameters fitted there (SI), the share of resamples in which the pick
+    is the best of the checked models, and their gaps."""
+    models = {("baseline" if level_raw is None else level_name): level_raw or {}}
+    models |= {p[2].effect: p[1] for p in [pick] + [p for p in checked if p is not pick]}
+    table = swapped.table(models)
+    below, mine = next(iter(models)), pick[2].effect
+    lo, hi = table.interval(below, mine)
+    rows = list(models)[1:]
+    added = added_member(pick[1]["effect"])
+    values = swapped.effect_values(mine)
+    return {"gain": swapped.gap(below) - swapped.gap(mine), "interval": (lo, hi),
+            "parameters": {p.name: values[p.name] for p in added.parameters},
+            "confidence": table.share_best(mine, rows),
+            "gaps": {added_member(models[n]["effect"]).name: swapped.gap(n) for n in rows}}
 
 
 def band_gaps(sims, holdout, fs, k, bands, opt: DiagnosisOptions) -> np.ndarray:

@@ -122,6 +122,9 @@ class DiagnosisOptions:
                                          "a further rung must lower the holdout gap by at least this many noise "
                                          "floors (and beyond its resampling spread): a gain smaller than what "
                                          "sensor noise alone leaves is no evidence of an effect")
+    split_rivals: int = option(3, Interval(0, None, "left", integer=True), "-",
+                               "per rung, the nearest rivals of the best candidate re-checked with train and "
+                               "holdout in each other's roles (split.py), besides the rung's pick: a polish each")
     resample_block_s: float = option(2.0, _POSITIVE, "s",
                                      "block of the holdout bootstrap: longer than the seat's impulse response "
                                      "(about 1 s at 1.5 Hz with 20-40 % damping), so blocks are nearly independent")

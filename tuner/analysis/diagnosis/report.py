@@ -85,7 +85,9 @@ class DiagnosisReport:
         names = " + ".join(e["effect"] for e in v.get("effects", ())) or v["effect"]
         head = v["effect"] if v["effect"] in ("none", "unexplained") else names
         lines = [f"Diagnosis of the {self.model} model: verdict {head!r}"
-                 + (f" (confidence {v['confidence']:.2f})." if v.get("confidence") is not None else "."),
+                 + (f" (confidence {v['confidence']:.2f}" if v.get("confidence") is not None else "")
+                 + (f"; {v['confidence_swapped']:.2f} with train and holdout swapped" if v.get("confidence_swapped")
+                    is not None else "") + (")." if v.get("confidence") is not None else "."),
                  v["summary"],
                  f"Where: {self.where['summary']}",
                  f"Baseline holdout gap {b['holdout_gap']:.3g} ({self.gap_metric}), noise floor {b['noise_floor']:.3g}."]
@@ -100,6 +102,13 @@ class DiagnosisReport:
                 lines.append(f"  {('+ ' + e['effect'] + amb)[:34]:34s} {e['gap_after']:9.3g} "
                              + " ".join(f"{e['per_record_gap'][r]:14.3g}" for r in recs))
             lines.append(f"  noise floor {b['noise_floor']:.3g}; the ladder stopped: {v['stop']}")
+            swaps = [e for e in v["effects"] if "gain_floors" in e.get("swapped_split", {})]
+            if swaps:
+                lines.append("  with train and holdout in each other's roles, each rung lowers the train records' gap by "
+                             + "; ".join(f"{e['effect']} {e['swapped_split']['gain_floors']:.3g} "
+                                         f"({e['swapped_split']['interval_floors'][0]:.3g} to "
+                                         f"{e['swapped_split']['interval_floors'][1]:.3g})" for e in swaps)
+                             + " noise floors")
         if v.get("proposed_test"):
             lines.append(f"Proposed test: {v['proposed_test']['summary']}.")
         lines.append("Candidates alone (holdout gap, shrink):")

@@ -20,6 +20,7 @@ from .coverage import travel_coverage
 from .ladder import band_gaps, climb
 from .propose import propose_test
 from .resample import BlockResampler
+from .split import SwappedSplit
 from .noise import noise_floors
 from .options import DEFAULT_OPTIONS, DEFAULT_SEED, GAP_METRIC, DiagnosisOptions
 from .report import DiagnosisReport
@@ -151,8 +152,10 @@ def run_diagnosis(train, holdout, *, model: str = "seat", seed: int = DEFAULT_SE
                                                    _seed_key(c), seed, opt, added=c,
                                                    spawn_key=(8, rung, _seed_key(c))), nxt)
 
+    swapped = SwappedSplit(base, train, holdout, baseline_fit.x, fs, k, opt,
+                           np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(9,))), backend=backend)
     ladder = climb([(r, score(r)) for r in raws], fit_next, score, resampler, base_sim, base_gap, floor_gap, opt,
-                   refloor=lambda fits: float(np.mean(floors_with(raws + fits)[0])))
+                   refloor=lambda fits: float(np.mean(floors_with(raws + fits)[0])), swapped=swapped)
     # every number against the final noise floor (the best-fitting set shows the most of the sensor noise)
     if ladder.rungs:
         floors, noise_psd, seat_noise = floors_with(raws + [r.raw for r in ladder.rungs])
@@ -169,7 +172,9 @@ def run_diagnosis(train, holdout, *, model: str = "seat", seed: int = DEFAULT_SE
     force_signals = where.pop("_force_signals")
 
     # 5. the verdict, the ladder's numbers per band, the separating test
-    verdict = decide(results, ladder, base_gap, floor_gap, opt)
+    swap_floor = (swapped.noise_floor(np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(10,))))
+                  if ladder.rungs else None)
+    verdict = decide(results, ladder, base_gap, floor_gap, opt, swap_floor=swap_floor)
     verdict["travel_coverage"] = travel_coverage(train, holdout, fs, k, opt)
     if verdict["effect"] == "unexplained" and verdict["travel_coverage"]["sentence"]:   # a reason it may be
         verdict["summary"] += " " + verdict["travel_coverage"]["sentence"]

@@ -23,10 +23,14 @@ from .options import DiagnosisOptions
 from .phrases import ladder_sentence, none_sentence, unexplained_sentence
 
 
-def ladder_entries(climb, base_gap, floor_gap) -> list:
+def ladder_entries(climb, base_gap, floor_gap, swap_floor=None) -> list:
     """One dict per rung: effect, shrink_pct (of the gap the rung started from), cumulative_shrink_pct
     and excess_shrink_pct (against the baseline), gap_before, gap_after [-], share_of_left_pct,
-    parameters of the added effect at that rung's fit, ambiguous_with, confidence, improvement interval."""
+    parameters of the added effect at that rung's fit, ambiguous_with, confidence, improvement
+    interval, and ``swapped_split`` (train and holdout in each other's roles: the rung's gain on the
+    train records [-], its interval, the same in the train records' noise floors ``swap_floor``, the
+    confidence there, the added effect's parameters fitted there and the train gap of each checked
+    candidate)."""
     out = []
     excess = base_gap - floor_gap
     for r in climb.rungs:
@@ -41,10 +45,19 @@ def ladder_entries(climb, base_gap, floor_gap) -> list:
                     "ambiguous_with": list(r.ambiguous_with), "confidence": r.confidence,
                     "improvement_interval": list(r.improvement_interval),
                     "per_record_gap": {k: v["gap"] for k, v in res.per_record.items()}})
+        if r.swapped is not None:
+            sw = r.swapped
+            entry = {"gain": sw["gain"], "interval": list(sw["interval"]), "confidence": sw["confidence"],
+                     "parameters": {n: {"value": x, "unit": params[n]["unit"]} for n, x in sw["parameters"].items()},
+                     "train_gap": dict(sw["gaps"]), "noise_floor": swap_floor}
+            if swap_floor:
+                entry["gain_floors"] = sw["gain"] / swap_floor
+                entry["interval_floors"] = [x / swap_floor for x in sw["interval"]]
+            out[-1]["swapped_split"] = entry
     return out
 
 
-def decide(results, climb, base_gap, floor_gap, opt: DiagnosisOptions) -> dict:
+def decide(results, climb, base_gap, floor_gap, opt: DiagnosisOptions, swap_floor=None) -> dict:
     """The verdict dict (effect, effects, ambiguous_with, confidence, shrink_pct, excess_shrink_pct,
     gap_over_noise, runner_up, stop, summary) from the one-candidate results, the ladder and the
     baseline's holdout gap and noise floor [-]."""
@@ -57,7 +70,7 @@ def decide(results, climb, base_gap, floor_gap, opt: DiagnosisOptions) -> dict:
         return {"effect": "none", "effects": [], "ambiguous_with": [], "confidence": None, "shrink_pct": 0.0,
                 "excess_shrink_pct": 0.0, "runner_up": runner.effect if runner else None, **common,
                 "summary": none_sentence(base_gap, floor_gap, ratio, opt)}
-    ladder = ladder_entries(climb, base_gap, floor_gap)
+    ladder = ladder_entries(climb, base_gap, floor_gap, swap_floor)
     last = climb.rungs[-1] if climb.rungs else None
     total = (base_gap - last.gap_after) / excess if last is not None and excess > 0 else 0.0
     if last is None or total < opt.min_excess_shrink:
@@ -70,6 +83,8 @@ def decide(results, climb, base_gap, floor_gap, opt: DiagnosisOptions) -> dict:
     others = [c for c in ranked if c.effect != first.result.effect]
     return {"effect": first.added, "effects": ladder, "ambiguous_with": list(first.ambiguous_with),
             "confidence": min(r.confidence for r in climb.rungs),
+            "confidence_swapped": (min(r.swapped["confidence"] for r in climb.rungs)
+                                   if all(r.swapped is not None for r in climb.rungs) else None),
             "shrink_pct": 100.0 * (1.0 - last.gap_after / base_gap), "excess_shrink_pct": 100.0 * total,
             "runner_up": others[0].effect if others else None,
             "set_parameters": last.result.params, **common,

@@ -1,0 +1,109 @@
+"""How sure, the other way round: each rung re-checked with train and holdout in each other's roles.
+
+The holdout bootstrap (``resample.py``) says how much a rung's gain depends on which stretches of
+road the holdout happened to contain; it cannot say how much it depends on which records were
+fitted. The swapped split asks that: a model fitted on train is polished on the holdout records
+(all parameters free, from its train fit: the same minimum when the model is right, so one polish
+suffices) and scored on the train records, with the train records' own block bootstrap.
+
+What it changes (``ladder.climb``):
+
+- a candidate the holdout ranks below the best is still reported with it (``ambiguous_with``; the
+  holdout's pick stands) when, on the swapped split, it is better beyond the spread: the splits order
+  them oppositely. Not when the swapped split merely cannot order them: the train records
+  may not reach where an effect acts (a first version tied on that, and the compound tests' end
+  stop + stiction case then named stiction, 19 % of the gap, before the stop, 81 %);
+- a rung whose swapped-split gain is negative beyond its spread stops the ladder (it made the model
+  worse when the roles swapped);
+- each rung reports its share of swapped-split resamples in which it is the best of the checked
+  candidates; the verdict's ``confidence_swapped`` is the lowest of them.
+
+Measured on the independent benchmark's development seeds 1-2 (64 cases): one spurious rung stopped
+(free play after the end stop on a weak Hunt-Crossley stop: past the holdout's one-noise-floor
+rule, worse on the swapped split beyond its spread), one ambiguity flagged (end stop ~ time skew), no other verdict
+changed. A rung that stands in for a form the library lacks gains on the swapped split about as
+on the holdout (the form error is systematic, so it generalises): the split is no cure for that
+kind of over-naming.
+
+Cost: one polish per checked model (the rung's pick, its ``split_rivals`` nearest rivals and the
+baseline), from a point already near its minimum: about a second per rung.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ...effects import NONE
+from ...effects.problem import EffectProblem, fit
+from .noise import noise_floors
+from .options import DiagnosisOptions
+from .resample import BlockResampler
+from .signals import gap
+
+
+class SwappedSplit:
+    """Models polished on the holdout records and scored on train; ``sims(name, raw)`` caches each.
+
+    ``base``: the baseline; ``baseline_x``: its train fit (search coordinates)."""
+
+    def __init__(self, base, train, holdout, baseline_x, fs, k, opt: DiagnosisOptions, rng: np.random.Generator,
+                 backend=None):
+        self.train, self.holdout, self.fs, self.k, self.opt = tuple(train), tuple(holdout), fs, k, opt
+        self.backend = backend
+        self.resampler = BlockResampler(self.train, fs, k, opt, rng)
+        self._sims, self._fits = {}, {}
+        self.sims("baseline", {"problem": EffectProblem(base, NONE, self.train, opt.skip_s), "fit_x": baseline_x})
+
+    def sims(self, name: str, raw: dict) -> list:
+        """Seat acceleration per train record of ``raw``'s model polished on the holdout records."""
+        if name not in self._sims:
+            self._store(name, self._polish(raw))
+        return self._sims[name]
+
+    def _polish(self, raw):
+        return polish_swapped(raw["problem"], raw["fit_x"] if "fit_x" in raw else raw["fit"].x, self.train,
+                              self.holdout, self.opt.fit_tol)
+
+    def _store(self, name, answer):
+        problem, polished, sims = answer
+        self._fits[name], self._sims[name] = (problem, polished), sims
+
+    def table(self, named_raws: dict):
+        """``BootstrapGaps`` of the train records' blocks for {name: raw} (each polished once; the new
+        ones on ``backend`` when given)."""
+        new = [(n, r) for n, r in named_raws.items() if n not in self._sims]
+        if new:
+            if self.backend is not None:        # a module function of plain arguments: dask pickles it
+                train, holdout, tol = self.train, self.holdout, self.opt.fit_tol
+                jobs = [(r["problem"], r["fit_x"] if "fit_x" in r else r["fit"].x) for _, r in new]
+                answers = self.backend.map(lambda job: polish_swapped(*job, train, holdout, tol), jobs)
+            else:
+                answers = [self._polish(r) for _, r in new]
+            for (n, _), a in zip(new, answers):
+                self._store(n, a)
+        return self.resampler.table({n: self._sims[n] for n in named_raws})
+
+    def effect_values(self, name: str) -> dict:
+        """{effect parameter: SI value} of a checked model's swapped-split fit."""
+        return dict(self._fits[name][1].effect)
+
+    def gap(self, name: str) -> float:
+        """Train-record gap [-] of a checked model."""
+        return float(np.mean([gap(a, r.seat_acc, self.k) for a, r in zip(self._sims[name], self.train)]))
+
+    def noise_floor(self, rng: np.random.Generator) -> float:
+        """The train records' noise floor [-] (``noise.noise_floors`` with every checked model)."""
+        problem, polished = self._fits["baseline"]
+        full, eff = problem.to_si(polished.x[None, :])
+        others = [{"sims": s} for n, s in self._sims.items() if n != "baseline"]
+        floors = noise_floors(self.train, self._sims["baseline"], others, full, eff, self.fs, self.k, rng, self.opt,
+                              baseline=problem.baseline)[0]
+        return float(np.mean(floors))
+
+
+def polish_swapped(problem, x, train, holdout, tol):
+    """(problem on the holdout records, its polish from ``x``, the polished model's seat acceleration
+    per train record)."""
+    on_holdout = problem.with_records(tuple(holdout))
+    polished = fit(on_holdout, seed=0, starts=[x], tol=tol)          # a polish alone: deterministic
+    sims = on_holdout.with_records(tuple(train)).simulate(polished.x[None, :])
+    return on_holdout, polished, [s["seat_acc"][0] for s in sims]
