@@ -122,9 +122,15 @@ class DiagnosisOptions:
                                          "a further rung must lower the holdout gap by at least this many noise "
                                          "floors (and beyond its resampling spread): a gain smaller than what "
                                          "sensor noise alone leaves is no evidence of an effect")
-    split_rivals: int = option(3, Interval(0, None, "left", integer=True), "-",
+    split_rivals: int = option(1, Interval(0, None, "left", integer=True), "-",
                                "per rung, the nearest rivals of the best candidate re-checked with train and "
-                               "holdout in each other's roles (split.py), besides the rung's pick: a polish each")
+                               "holdout in each other's roles (split.py), besides the rung's pick: a polish each "
+                               "(3 rivals flagged the same ambiguities on the development seeds and cost 8 s more "
+                               "on the 5 x 40 s timing case)")
+    split_max_iterations: int = option(20, _AT_LEAST_ONE, "-",
+                                       "iterations of each swapped-split polish (from the train fit, already near "
+                                       "the minimum when the model is right; the few that ran longer were rivals "
+                                       "fitting a truth they cannot write, 4 s each)")
     resample_block_s: float = option(2.0, _POSITIVE, "s",
                                      "block of the holdout bootstrap: longer than the seat's impulse response "
                                      "(about 1 s at 1.5 Hz with 20-40 % damping), so blocks are nearly independent")

@@ -26,7 +26,9 @@ on the holdout (the form error is systematic, so it generalises): the split is n
 kind of over-naming.
 
 Cost: one polish per checked model (the rung's pick, its ``split_rivals`` nearest rivals and the
-baseline), from a point already near its minimum: about a second per rung.
+baseline), from a point already near its minimum, at most ``split_max_iterations``: 2-4 s per rung
+on 5 records of 40 s. A capped polish stays nearer its train fit, which flatters it on the train
+records: the cap makes the check more lenient, never stricter.
 """
 from __future__ import annotations
 
@@ -61,7 +63,7 @@ class SwappedSplit:
 
     def _polish(self, raw):
         return polish_swapped(raw["problem"], raw["fit_x"] if "fit_x" in raw else raw["fit"].x, self.train,
-                              self.holdout, self.opt.fit_tol)
+                              self.holdout, self.opt.fit_tol, self.opt.split_max_iterations)
 
     def _store(self, name, answer):
         problem, polished, sims = answer
@@ -73,9 +75,9 @@ class SwappedSplit:
         new = [(n, r) for n, r in named_raws.items() if n not in self._sims]
         if new:
             if self.backend is not None:        # a module function of plain arguments: dask pickles it
-                train, holdout, tol = self.train, self.holdout, self.opt.fit_tol
+                train, holdout, tol, cap = self.train, self.holdout, self.opt.fit_tol, self.opt.split_max_iterations
                 jobs = [(r["problem"], r["fit_x"] if "fit_x" in r else r["fit"].x) for _, r in new]
-                answers = self.backend.map(lambda job: polish_swapped(*job, train, holdout, tol), jobs)
+                answers = self.backend.map(lambda job: polish_swapped(*job, train, holdout, tol, cap), jobs)
             else:
                 answers = [self._polish(r) for _, r in new]
             for (n, _), a in zip(new, answers):
@@ -100,10 +102,10 @@ class SwappedSplit:
         return float(np.mean(floors))
 
 
-def polish_swapped(problem, x, train, holdout, tol):
-    """(problem on the holdout records, its polish from ``x``, the polished model's seat acceleration
-    per train record)."""
+def polish_swapped(problem, x, train, holdout, tol, max_iterations):
+    """(problem on the holdout records, its polish from ``x`` (at most ``max_iterations``), the polished
+    model's seat acceleration per train record)."""
     on_holdout = problem.with_records(tuple(holdout))
-    polished = fit(on_holdout, seed=0, starts=[x], tol=tol)          # a polish alone: deterministic
+    polished = fit(on_holdout, seed=0, starts=[x], tol=tol, max_iterations=max_iterations)   # a polish: deterministic
     sims = on_holdout.with_records(tuple(train)).simulate(polished.x[None, :])
     return on_holdout, polished, [s["seat_acc"][0] for s in sims]
