@@ -50,7 +50,13 @@ cushion + drift case name time skew or stop short); Dahl hysteresis took LuGre's
 seat_linear instead of 74 %, dev seed 1); the payload cushion took a hardening secant (Deng, Davies and
 Bajaj's polynomial foam; 98 % of a nonlinear-foam single instead of 92 %, dev seed 3). Compound sets
 named exactly went from 3/10 to 6/10, other-form singles from 7/11 to 8/11, the timing case from 39 to
-43 s.
+43 s. Then (2026-12-21, developed on seeds 1-2, then run here) each rung was re-checked with train and
+holdout in each other's roles (``split.py``; the issue asks for confidence from train/holdout splits
+too): on the 64 development cases it stopped one spurious rung and flagged one more ambiguity, changing
+no other verdict; run here with it on, every verdict stayed the same (6/10, 8/11) and the timing case
+took 61.9 s, over the 60 s limit (the same code without it took about 50 s that day, on a machine
+slower than the day of the 43 s). It is opt-in (``swapped_split``, ``tuner diagnose --swapped-split``),
+and this benchmark runs the default.
 
     python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (15-25 minutes on 2 cores)
 """

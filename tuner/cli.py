@@ -123,6 +123,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--propose-test", type=Path, default=None, metavar="DIR",
                    help="write the rig input that best separates the top candidates (proposed_test.csv, .json)")
     p.add_argument("--out", type=Path, default=None, help="folder for the plots")
+    p.add_argument("--swapped-split", action="store_true",
+                   help="re-check each rung with train and holdout in each other's roles (10-20 %% more time)")
     p.add_argument("--seed", type=_seed, default=DEFAULT_SEED)
     p.add_argument("--jobs", type=_jobs, default=2)
     p.add_argument("--backend", choices=("auto", "serial", "joblib", "dask"), default="auto",
@@ -578,7 +580,7 @@ def _sensitivity(args):
 
 def _diagnose(args):
     from .io.recording import read_as_list
-    from .analysis.diagnosis import run_diagnosis
+    from .analysis.diagnosis import DiagnosisOptions, run_diagnosis
     from .effects import EFFECT_NAMES
     from .io.atomic import atomic_write_text
     from .io.load import load_recordings
@@ -620,7 +622,8 @@ def _diagnose(args):
         args.backend = "dask"
         backend = _backend(args)
     rep = run_diagnosis(train, holdout, model=model, seed=args.seed, jobs=args.jobs, effects=args.effects,
-                        backend=backend, progress=lambda msg: sys.stderr.write(f"  {msg}\n"))
+                        backend=backend, progress=lambda msg: sys.stderr.write(f"  {msg}\n"),
+                        options=DiagnosisOptions(swapped_split=int(args.swapped_split)))
     print(rep.summary)      # before writing: a failing disk cannot lose the answer
     atomic_write_text(args.json, json.dumps({**json.loads(rep.to_json()), "records": {
         "train": read_as_list(train), "holdout": read_as_list(holdout)}}, indent=2, allow_nan=True))

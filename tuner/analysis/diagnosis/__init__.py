@@ -24,9 +24,9 @@
 4. **Several at once** (``ladder.py``). Forward selection: the best candidate, then every candidate
    refitted jointly on top of the set so far (``tuner.effects.sets.EffectSet``: one composed kernel),
    while the next rung lowers the holdout gap beyond the block bootstrap's spread (``resample.py``)
-   and what is left is above the noise; each rung is re-checked with train and holdout in each
-   other's roles (``split.py``); ties the bootstrap cannot split, or that the two splits order
-   oppositely, are reported as ``ambiguous_with``, with a confidence from each split.
+   and what is left is above the noise; ties the bootstrap cannot split are reported as
+   ``ambiguous_with``, with a confidence. Opt-in (``swapped_split``, ``split.py``): each rung
+   re-checked with train and holdout in each other's roles, and ties where the splits disagree.
 5. **How far.** Holdout gap before and after each rung, in percent, per record, per band and
    overall; and the error of the ISO 2631-1 Wk weighted RMS of the seat acceleration, per record.
 6. **Verdict** (``verdict.py``): ``none``, a set of library effects and faults, or ``unexplained``;

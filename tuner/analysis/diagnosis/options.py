@@ -122,11 +122,15 @@ class DiagnosisOptions:
                                          "a further rung must lower the holdout gap by at least this many noise "
                                          "floors (and beyond its resampling spread): a gain smaller than what "
                                          "sensor noise alone leaves is no evidence of an effect")
+    swapped_split: int = option(0, Interval(0, 1, "both", integer=True), "-",
+                                "1: re-check each rung with train and holdout in each other's roles (split.py); "
+                                "off by default: it costs 10-20 % more time (the 5 x 40 s timing case took 61.9 s "
+                                "with it, the benchmark's limit is 60 s) and changed one of 64 development verdicts")
     split_rivals: int = option(1, Interval(0, None, "left", integer=True), "-",
                                "per rung, the nearest rivals of the best candidate re-checked with train and "
                                "holdout in each other's roles (split.py), besides the rung's pick: a polish each "
-                               "(3 rivals flagged the same ambiguities on the development seeds and cost 8 s more "
-                               "on the 5 x 40 s timing case)")
+                               "(the development seeds ran with 3, which cost 8 s more on the 5 x 40 s timing "
+                               "case)")
     split_max_iterations: int = option(20, _AT_LEAST_ONE, "-",
                                        "iterations of each swapped-split polish (from the train fit, already near "
                                        "the minimum when the model is right; the few that ran longer were rivals "

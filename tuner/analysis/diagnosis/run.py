@@ -152,8 +152,9 @@ def run_diagnosis(train, holdout, *, model: str = "seat", seed: int = DEFAULT_SE
                                                    _seed_key(c), seed, opt, added=c,
                                                    spawn_key=(8, rung, _seed_key(c))), nxt)
 
-    swapped = SwappedSplit(base, train, holdout, baseline_fit.x, fs, k, opt,
-                           np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(9,))), backend=backend)
+    swapped = (SwappedSplit(base, train, holdout, baseline_fit.x, fs, k, opt,
+                            np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(9,))), backend=backend)
+               if opt.swapped_split else None)
     ladder = climb([(r, score(r)) for r in raws], fit_next, score, resampler, base_sim, base_gap, floor_gap, opt,
                    refloor=lambda fits: float(np.mean(floors_with(raws + fits)[0])), swapped=swapped)
     # every number against the final noise floor (the best-fitting set shows the most of the sensor noise)
@@ -173,7 +174,7 @@ def run_diagnosis(train, holdout, *, model: str = "seat", seed: int = DEFAULT_SE
 
     # 5. the verdict, the ladder's numbers per band, the separating test
     swap_floor = (swapped.noise_floor(np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(10,))))
-                  if ladder.rungs else None)
+                  if ladder.rungs and swapped is not None else None)
     verdict = decide(results, ladder, base_gap, floor_gap, opt, swap_floor=swap_floor)
     verdict["travel_coverage"] = travel_coverage(train, holdout, fs, k, opt)
     if verdict["effect"] == "unexplained" and verdict["travel_coverage"]["sentence"]:   # a reason it may be

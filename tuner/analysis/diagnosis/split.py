@@ -6,7 +6,8 @@ fitted. The swapped split asks that: a model fitted on train is polished on the 
 (all parameters free, from its train fit: the same minimum when the model is right, so one polish
 suffices) and scored on the train records, with the train records' own block bootstrap.
 
-What it changes (``ladder.climb``):
+On with ``DiagnosisOptions(swapped_split=1)`` (``tuner diagnose --swapped-split``); off by default
+for its time (below). What it changes (``ladder.climb``):
 
 - a candidate the holdout ranks below the best is still reported with it (``ambiguous_with``; the
   holdout's pick stands) when, on the swapped split, it is better beyond the spread: the splits order
@@ -27,7 +28,8 @@ kind of over-naming.
 
 Cost: one polish per checked model (the rung's pick, its ``split_rivals`` nearest rivals and the
 baseline), from a point already near its minimum, at most ``split_max_iterations``: 2-4 s per rung
-on 5 records of 40 s. A capped polish stays nearer its train fit, which flatters it on the train
+on 5 records of 40 s, where it took the whole diagnosis to 61.9 s on the benchmark's machine (the
+benchmark's limit is 60 s; without it about 50 s that day). A capped polish stays nearer its train fit, which flatters it on the train
 records: the cap makes the check more lenient, never stricter.
 """
 from __future__ import annotations
