@@ -54,8 +54,7 @@ named exactly went from 3/10 to 6/10, other-form singles from 7/11 to 8/11, the 
 holdout in each other's roles (``split.py``; the issue asks for confidence from train/holdout splits
 too): on the 64 development cases it stopped one spurious rung and flagged one more ambiguity, changing
 no other verdict; run here with it on, every verdict stayed the same (6/10, 8/11) and the timing case
-took 61.9 s, over the 60 s limit (the same code without it took about 50 s that day, on a machine
-slower than the day of the 43 s). It is opt-in (``swapped_split``, ``tuner diagnose --swapped-split``),
+took 61.9 s, over the 60 s limit (41.5 s without it). It is opt-in (``swapped_split``, ``tuner diagnose --swapped-split``),
 and this benchmark runs the default.
 
     python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (15-25 minutes on 2 cores)

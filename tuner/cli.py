@@ -124,7 +124,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="write the rig input that best separates the top candidates (proposed_test.csv, .json)")
     p.add_argument("--out", type=Path, default=None, help="folder for the plots")
     p.add_argument("--swapped-split", action="store_true",
-                   help="re-check each rung with train and holdout in each other's roles (10-20 %% more time)")
+                   help="re-check each rung with train and holdout in each other's roles (about half as much time again)")
     p.add_argument("--seed", type=_seed, default=DEFAULT_SEED)
     p.add_argument("--jobs", type=_jobs, default=2)
     p.add_argument("--backend", choices=("auto", "serial", "joblib", "dask"), default="auto",

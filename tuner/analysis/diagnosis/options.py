@@ -124,8 +124,9 @@ class DiagnosisOptions:
                                          "sensor noise alone leaves is no evidence of an effect")
     swapped_split: int = option(0, Interval(0, 1, "both", integer=True), "-",
                                 "1: re-check each rung with train and holdout in each other's roles (split.py); "
-                                "off by default: it costs 10-20 % more time (the 5 x 40 s timing case took 61.9 s "
-                                "with it, the benchmark's limit is 60 s) and changed one of 64 development verdicts")
+                                "off by default: it costs about half as much time again (the benchmark's 5 x 40 s "
+                                "timing case: 61.9 s with it, 41.5 s without, limit 60 s) and changed one of 64 "
+                                "development verdicts")
     split_rivals: int = option(1, Interval(0, None, "left", integer=True), "-",
                                "per rung, the nearest rivals of the best candidate re-checked with train and "
                                "holdout in each other's roles (split.py), besides the rung's pick: a polish each "

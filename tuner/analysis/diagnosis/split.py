@@ -27,9 +27,9 @@ on the holdout (the form error is systematic, so it generalises): the split is n
 kind of over-naming.
 
 Cost: one polish per checked model (the rung's pick, its ``split_rivals`` nearest rivals and the
-baseline), from a point already near its minimum, at most ``split_max_iterations``: 2-4 s per rung
-on 5 records of 40 s, where it took the whole diagnosis to 61.9 s on the benchmark's machine (the
-benchmark's limit is 60 s; without it about 50 s that day). A capped polish stays nearer its train fit, which flatters it on the train
+baseline), from a point already near its minimum, at most ``split_max_iterations``: 20 s over
+the three rungs of 5 records x 40 s, which took the whole diagnosis to 61.9 s in the benchmark (41.5 s without
+it; the benchmark's limit is 60 s). A capped polish stays nearer its train fit, which flatters it on the train
 records: the cap makes the check more lenient, never stricter.
 """
 from __future__ import annotations
