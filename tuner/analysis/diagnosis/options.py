@@ -130,8 +130,8 @@ class DiagnosisOptions:
     split_rivals: int = option(1, Interval(0, None, "left", integer=True), "-",
                                "per rung, the nearest rivals of the best candidate re-checked with train and "
                                "holdout in each other's roles (split.py), besides the rung's pick: a polish each "
-                               "(the development seeds ran with 3, which cost 8 s more on the 5 x 40 s timing "
-                               "case)")
+                               "(the development seeds ran with 3; in the benchmark 3 without the iteration cap "
+                               "took 59.6 s, 1 with it 61.9 s: the difference is within the runs' spread)")
     split_max_iterations: int = option(20, _AT_LEAST_ONE, "-",
                                        "iterations of each swapped-split polish (from the train fit, already near "
                                        "the minimum when the model is right; the few that ran longer were rivals "
