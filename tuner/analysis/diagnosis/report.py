@@ -84,10 +84,12 @@ class DiagnosisReport:
         v = self.verdict
         names = " + ".join(e["effect"] for e in v.get("effects", ())) or v["effect"]
         head = v["effect"] if v["effect"] in ("none", "unexplained") else names
-        lines = [f"Diagnosis of the {self.model} model: verdict {head!r}"
-                 + (f" (confidence {v['confidence']:.2f}" if v.get("confidence") is not None else "")
-                 + (f"; {v['confidence_swapped']:.2f} with train and holdout swapped" if v.get("confidence_swapped")
-                    is not None else "") + (")." if v.get("confidence") is not None else "."),
+        confidence = ""
+        if v.get("confidence") is not None:
+            swapped = v.get("confidence_swapped")
+            confidence = (f" (confidence {v['confidence']:.2f}"
+                          + (f"; {swapped:.2f} with train and holdout swapped" if swapped is not None else "") + ")")
+        lines = [f"Diagnosis of the {self.model} model: verdict {head!r}{confidence}.",
                  v["summary"],
                  f"Where: {self.where['summary']}",
                  f"Baseline holdout gap {b['holdout_gap']:.3g} ({self.gap_metric}), noise floor {b['noise_floor']:.3g}."]

@@ -38,6 +38,7 @@ import numpy as np
 
 from ...effects import NONE
 from ...effects.problem import EffectProblem, fit
+from ...parallel import SerialBackend
 from .noise import noise_floors
 from .options import DiagnosisOptions
 from .resample import BlockResampler
@@ -45,45 +46,32 @@ from .signals import gap
 
 
 class SwappedSplit:
-    """Models polished on the holdout records and scored on train; ``sims(name, raw)`` caches each.
+    """Models polished on the holdout records and scored on train, each polished once.
 
     ``base``: the baseline; ``baseline_x``: its train fit (search coordinates)."""
 
     def __init__(self, base, train, holdout, baseline_x, fs, k, opt: DiagnosisOptions, rng: np.random.Generator,
                  backend=None):
         self.train, self.holdout, self.fs, self.k, self.opt = tuple(train), tuple(holdout), fs, k, opt
-        self.backend = backend
+        self.backend = backend or SerialBackend()
         self.resampler = BlockResampler(self.train, fs, k, opt, rng)
         self._sims, self._fits = {}, {}
-        self.sims("baseline", {"problem": EffectProblem(base, NONE, self.train, opt.skip_s), "fit_x": baseline_x})
+        self._polish({"baseline": {"problem": EffectProblem(base, NONE, self.train, opt.skip_s), "fit_x": baseline_x}})
 
-    def sims(self, name: str, raw: dict) -> list:
-        """Seat acceleration per train record of ``raw``'s model polished on the holdout records."""
-        if name not in self._sims:
-            self._store(name, self._polish(raw))
-        return self._sims[name]
-
-    def _polish(self, raw):
-        return polish_swapped(raw["problem"], raw["fit_x"] if "fit_x" in raw else raw["fit"].x, self.train,
-                              self.holdout, self.opt.fit_tol, self.opt.split_max_iterations)
-
-    def _store(self, name, answer):
-        problem, polished, sims = answer
-        self._fits[name], self._sims[name] = (problem, polished), sims
+    def _polish(self, named_raws: dict):
+        """Polish (on ``backend``) every model of {name: raw} not polished yet; a raw carries its
+        train fit as ``fit`` (a candidate's) or ``fit_x``."""
+        new = [(n, r) for n, r in named_raws.items() if n not in self._sims]
+        train, holdout, tol, cap = self.train, self.holdout, self.opt.fit_tol, self.opt.split_max_iterations
+        jobs = [(r["problem"], r["fit_x"] if "fit_x" in r else r["fit"].x) for _, r in new]
+        # a module function of plain arguments: dask pickles it
+        for (n, _), (problem, polished, sims) in zip(new, self.backend.map(
+                lambda job: polish_swapped(*job, train, holdout, tol, cap), jobs)):
+            self._fits[n], self._sims[n] = (problem, polished), sims
 
     def table(self, named_raws: dict):
-        """``BootstrapGaps`` of the train records' blocks for {name: raw} (each polished once; the new
-        ones on ``backend`` when given)."""
-        new = [(n, r) for n, r in named_raws.items() if n not in self._sims]
-        if new:
-            if self.backend is not None:        # a module function of plain arguments: dask pickles it
-                train, holdout, tol, cap = self.train, self.holdout, self.opt.fit_tol, self.opt.split_max_iterations
-                jobs = [(r["problem"], r["fit_x"] if "fit_x" in r else r["fit"].x) for _, r in new]
-                answers = self.backend.map(lambda job: polish_swapped(*job, train, holdout, tol, cap), jobs)
-            else:
-                answers = [self._polish(r) for _, r in new]
-            for (n, _), a in zip(new, answers):
-                self._store(n, a)
+        """``BootstrapGaps`` of the train records' blocks for {name: raw} (each polished once)."""
+        self._polish(named_raws)
         return self.resampler.table({n: self._sims[n] for n in named_raws})
 
     def effect_values(self, name: str) -> dict:
