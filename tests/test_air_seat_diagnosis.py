@@ -61,7 +61,7 @@ def test_friction_effect_inside_its_smoothing_is_the_analytic_extra_damper(setup
     for f in (1.5, 3.0, 6.0):
         t = np.arange(0, 10.0 + 30 / f, 1 / fs)
         base = amp * np.sin(2 * np.pi * f * t)
-        r = simulate_air_seat_effects(lin, (friction,), p, (np.array([[f_c]]),), base, fs,
+        r = simulate_air_seat_effects(lin, (friction,), p, (np.array([[f_c, 0.0, 0.01]]),), base, fs,
                                       outputs=("seat_acc", "rel_vel"))
         assert np.max(np.abs(r.outputs["rel_vel"])) < 0.2 * lin.friction_width_m_s
         keep = t >= t[-1] - 30 / f + 0.5 / fs

@@ -49,7 +49,8 @@ def test_candidates_per_baseline():
     assert set(seat_skip) == {"coulomb_friction", "cubic_stiffness", "asymmetric_damping", "bushing_compliance"}
     assert "F_0" in seat_skip["coulomb_friction"]
     lin_cands, lin_skip = candidates_for("seat_linear")
-    assert set(lin_skip) == {"free_play", "digressive_damping"}          # act on the damper chain
+    assert set(lin_skip) == {"free_play", "digressive_damping", "stiction"}  # the damper chain; no Coulomb level
+    assert "friction" in lin_skip["stiction"]
     assert "coulomb_friction" in {e.name for e in lin_cands}
     with pytest.raises(ValueError, match="unknown baseline"):
         get_baseline("quarter_car")
@@ -137,7 +138,7 @@ def test_simple_effects_are_what_001_already_has(base_acc):
     lin = get_baseline("seat_linear").full(np.array([[20e3, 700.0]]))
     with_f0 = lin.copy()
     with_f0[0, NAMES.index("F_0")] = 15.0
-    a = simulate_effect(get_effect("coulomb_friction"), lin, np.array([[15.0]]), base_acc, 200.0)["seat_acc"]
+    a = simulate_effect(get_effect("coulomb_friction"), lin, np.array([[15.0, 0.0, 0.01]]), base_acc, 200.0)["seat_acc"]
     b = simulate_effect(NONE, with_f0, None, base_acc, 200.0)["seat_acc"]
     np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * np.max(np.abs(b)))
     with_k3 = lin.copy()
@@ -150,8 +151,8 @@ def test_simple_effects_are_what_001_already_has(base_acc):
 def test_stiff_bushing_and_frame_tend_to_the_baseline(base_acc):
     lin = get_baseline("seat_linear").full(np.array([[20e3, 700.0]]))
     ref = simulate_effect(NONE, lin, None, base_acc, 200.0)["seat_acc"]
-    soft = simulate_effect(get_effect("bushing_compliance"), lin, np.array([[30e3]]), base_acc, 200.0)["seat_acc"]
-    stiff = simulate_effect(get_effect("bushing_compliance"), lin, np.array([[900e3]]), base_acc, 200.0)["seat_acc"]
+    soft = simulate_effect(get_effect("bushing_compliance"), lin, np.array([[30e3, 0.0]]), base_acc, 200.0)["seat_acc"]
+    stiff = simulate_effect(get_effect("bushing_compliance"), lin, np.array([[900e3, 0.0]]), base_acc, 200.0)["seat_acc"]
     err = lambda a: float(np.sqrt(np.mean((a - ref) ** 2) / np.mean(ref ** 2)))  # noqa: E731
     assert err(stiff) < 0.2 * err(soft)
     full = seat_defaults()
@@ -251,3 +252,18 @@ def test_a_form_the_train_records_cannot_see_goes_back_to_the_simpler_one():
         == (1.0, 0.0, 0.0)
     g, k = truth["gap_m"], truth["k_stop_N_per_m"]
     assert simplest_form(problem, at(g, k, 1.0, 3.0, 0.0), 1e-5).effect["progression"] == 0.0
+
+
+def test_coulomb_friction_with_its_peak_is_001s_friction_plus_stiction(base_acc):
+    """Two library paths to one law: coulomb_friction with a Stribeck peak on the linear seat equals the
+    linear seat with 001's Coulomb term F_0 plus the stiction effect (written separately, in
+    stiction.py), and with no peak it is F_0 alone."""
+    lin = get_baseline("seat_linear").full(np.array([[20e3, 700.0]]))
+    with_f0 = lin.copy()
+    with_f0[0, NAMES.index("F_0")] = 15.0
+    a = simulate_effect(get_effect("coulomb_friction"), lin, np.array([[15.0, 20.0, 0.01]]), base_acc, 200.0)
+    b = simulate_effect(get_effect("stiction"), with_f0, np.array([[20.0, 0.01]]), base_acc, 200.0)
+    scale = np.max(np.abs(b["seat_acc"]))
+    np.testing.assert_allclose(a["seat_acc"], b["seat_acc"], rtol=0, atol=1e-9 * scale)
+    plain = simulate_effect(get_effect("coulomb_friction"), lin, np.array([[15.0, 0.0, 0.01]]), base_acc, 200.0)
+    assert np.max(np.abs(plain["seat_acc"] - a["seat_acc"])) > 1e-3 * scale     # the peak is felt

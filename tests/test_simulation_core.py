@@ -152,19 +152,23 @@ def _by_hand(name, s, q, c, p, fs):
         force = p[0] * s[3] + p[2] * slip
         extra = [slip / p[1]]
     elif name == "coulomb_friction":
-        force = p[0] * _sat(v * fs)
+        r = v / p[2]
+        force = (p[0] + p[1] * math.exp(-r * r)) * _sat(v * fs)
     elif name == "cubic_stiffness":
         force = p[0] * x * x * x
     elif name == "asymmetric_stiffness":
         b = p[0] / c[1]                               # the gas-law spring K x / (1 - b x), less K x
         force = p[0] * x * x / max(1.0 - b * x, 0.1)
     elif name == "asymmetric_damping":
-        force = p[0] * c_s * abs(v)
+        # the docstring's C_s [a |v| + (q_r v^2 in rebound, -q_c v^2 in compression) / 0.1 m/s]
+        v_r, v_c = max(v, 0.0), min(v, 0.0)
+        force = c_s * (p[0] * abs(v) + (p[1] * v_r * v_r - p[2] * v_c * v_c) * (1.0 / 0.1))
     elif name == "bushing_compliance":
         if p[0] > 1e300:
             return [dx, dv, dy, 0.0], acc, x, v
-        force = p[0] * s[3] - c_s * v
-        extra = [v - p[0] * s[3] / c_s]
+        rate = (c_s * v - p[0] * s[3]) / (c_s + p[1])
+        force = p[0] * s[3] + p[1] * rate - c_s * v
+        extra = [rate]
     a = acc - force * inv_m
     return [dx, a - q, dy] + extra, a, x, v
 
@@ -195,9 +199,12 @@ def _rk4_by_hand(name, n_states, base, fs_hz, c, p, fs, n_sub=4):
 # clearance 2x the other (the short record's travel, -3.1 to +6.2 mm, reaches both), and a gas-law spring driven
 # into its clamp (1 - b x held at 0.1 beyond x = 0.9 K_s1 / k_2 = 2.6 mm; travel reaches 4 mm), Dahl hysteresis
 # with LuGre's pre-sliding damping, and a hardening cushion driven into its clamp (1 + h u held at 1/4 beyond
-# u = -0.5 mm; the payload's u reaches -1.4 mm)
+# u = -0.5 mm; the payload's u reaches -1.4 mm), Coulomb friction with its Stribeck peak, a damper progressive on
+# both sides (more in rebound) and a damped mount
 _OTHER_BRANCHES = {"end_stop": (0.002, 8e4, 2.0, 1.5, 8.0), "asymmetric_stiffness": (6e6,),
-                   "hysteresis": (30.0, 1.5e-3, 400.0), "payload_compliance": (0.6, 3.0, 0.1, 1500.0)}
+                   "hysteresis": (30.0, 1.5e-3, 400.0), "payload_compliance": (0.6, 3.0, 0.1, 1500.0),
+                   "coulomb_friction": (15.0, 20.0, 0.01), "asymmetric_damping": (0.3, 1.5, 0.5),
+                   "bushing_compliance": (40e3, 300.0)}
 
 
 @pytest.mark.parametrize("name, params", [(n, None) for n in sorted(EFFECTS)]

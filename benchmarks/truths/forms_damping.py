@@ -96,7 +96,11 @@ class ReboundOrificeDamper(Form):
     Source: the quadratic (turbulent) orifice law Delta p ~ Q^2 of J. C. Dixon (2007), "The Shock
     Absorber Handbook", 2nd ed., Wiley (Ch. 5), placed in the rebound valve only, as in twin-tube
     dampers with a rebound orifice and a bleed-only compression side. Asymmetry that grows with
-    speed (tuner's asymmetric damping is a constant slope ratio). Off: a = 0."""
+    speed (tuner's asymmetric damping was a constant slope ratio). Off: a = 0.
+
+    Since 2026-12-21 tuner's asymmetric_damping has a quadratic force on each side, which holds this
+    form exactly (quadratic_compression = 0): a case of it tests the search, no longer a form the
+    library lacks."""
 
     name, family, expected = "rebound_orifice_damper", "asymmetric_damping", "asymmetric_damping"
     also_acceptable = ()
@@ -190,7 +194,10 @@ class JeffreysMount(_Mount):
     Source: the Jeffreys model of viscoelastic fluids (H. Jeffreys, 1929, "The Earth", 2nd ed.,
     Cambridge University Press): a dashpot in series with a Kelvin-Voigt solid. c_m = eta k_m /
     (2 pi 10 Hz) with loss factor eta = 0.2 (a filled rubber). The mount's own damping keeps some force
-    above the Maxwell corner, unlike tuner's pure spring mount. Extra state y [m]. Off: k_m = inf."""
+    above the Maxwell corner, unlike a pure spring mount. Extra state y [m]. Off: k_m = inf.
+
+    Since 2026-12-21 tuner's bushing_compliance has the mount's own damping c_m, which holds this form
+    exactly: a case of it tests the search, no longer a form the library lacks."""
 
     name = "jeffreys_mount"
     units = {"k_mount_N_per_m": "N/m", "c_mount_N_s_per_m": "N s/m"}

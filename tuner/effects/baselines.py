@@ -133,7 +133,7 @@ def air_seat_baseline(setup=None) -> Baseline:
         _AIR_SEAT[key] = (setup, Baseline(
             "air_seat", f"paper 002 air-spring scissor seat ({setup.source})", free=free,
             fixed={n: float(v) for n, v in row.items() if n not in {p.name for p in free}},
-            features=("air_spring", "pivot_friction", "asymmetric_damper", "end_stops", "cushion"),
+            features=("air_spring", "pivot_friction", "friction", "asymmetric_damper", "end_stops", "cushion"),
             names=air_seat.PARAMETER_NAMES, units=units, log_scaled=(), stages=("none", "force"), setup=setup))
     return _AIR_SEAT[key][1]
 

@@ -3,6 +3,10 @@
 F_f = [F_0 + F_st exp(-(v/v_s)^2)] sgn(v): the baseline's Coulomb F_0 plus a static excess F_st that
 fades above the Stribeck velocity v_s (sgn smoothed like the baseline's). Shows as a gap near zero
 relative velocity (stick-slip, breakaway spikes at reversals). Off: F_st = 0.
+
+A candidate only on baselines with a Coulomb level (feature ``friction``): on one without friction a
+static excess that vanishes when sliding is no physical law; there ``coulomb_friction`` carries the
+Stribeck peak.
 """
 from __future__ import annotations
 
@@ -31,4 +35,4 @@ def fastest_rate(coef, eff, fscale):
 
 
 EFFECT = Effect(NAME, "static friction above the Coulomb level (Stribeck)", PARAMETERS, (), "force", hook, __name__,
-                fastest_rate, regime_hint="near-zero relative velocity")
+                fastest_rate, requires=("friction",), regime_hint="near-zero relative velocity")
