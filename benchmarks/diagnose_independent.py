@@ -55,7 +55,21 @@ holdout in each other's roles (``split.py``; the issue asks for confidence from 
 too): on the 64 development cases it stopped one spurious rung and flagged one more ambiguity, changing
 no other verdict; run here with it on, every verdict stayed the same (6/10, 8/11) and the timing case
 took 61.9 s, over the 60 s limit (41.5 s without it). It is opt-in (``swapped_split``, ``tuner diagnose --swapped-split``),
-and this benchmark runs the default.
+and this benchmark runs the default. Then (2026-12-21, developed on seeds 1-2, then run here) three
+more forms grew: Coulomb friction carries its Stribeck peak (a Stribeck friction on a baseline
+without friction had taken two rungs and two names, coulomb_friction + stiction; stiction alone is a
+candidate only where the baseline has a Coulomb level), asymmetric damping a quadratic (orifice)
+force on each side, the damper's bushing its own damping. The last two hold this benchmark's
+rebound_orifice_damper and jeffreys_mount forms exactly, so the singles 9110 and 9111 and the mount
+of 9210 no longer test a form the library lacks (the peak is Gaussian: the Karnopp form's Lorentzian
+decay and LuGre's bristles are not in the library). On the 36 seat_linear and rig development cases
+10 verdicts got better and none worse. Run here: other-form singles went from 8/11 to 10/11 (9110 and
+9111 exact), the rig's pivot friction (9502) from two names to coulomb_friction alone, compound sets
+stayed at 6/10 (9208's friction is now one name, but hysteresis takes a third rung for what the
+Gaussian peak leaves of the Karnopp law). The timing case took 52.4 s (41.5 s in the run before).
+Timed again with ``--timing-only`` on the same afternoon, this code took 54.8 and 54.8 s and the
+previous commit's code 56.8 and 48.7 s: the machine is shared, and none of the three forms is a
+candidate on the timing case's 001 seat, so the rise is the machine's, not the forms' cost.
 
     python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (15-25 minutes on 2 cores)
 """

@@ -5,8 +5,8 @@
 writes
 - OUT_DIR/compound/: a 001 seat whose damper blows off (power law) and whose bushings have free
   play (a smoothed dead zone), both written as ``benchmarks/truths`` writes them;
-- OUT_DIR/ambiguous/: the Exudyn multibody scissor seat with pivot friction (Coulomb with a static
-  excess), where Coulomb friction and stiction explain the roads about equally well;
+- OUT_DIR/ambiguous/: a linear seat with Bouc-Wen hysteresis and a Kelvin-Voigt cushion whose base
+  accelerometer drifts, where the drift and a frame mode explain the last of the gap about equally well;
 - OUT_DIR/misfit/: a 001 seat with a Hunt-Crossley end stop, and an identify problem
   (``identify.toml``) that fits the 001 model without one;
 each with train (highway 75, gravel 40 km/h) and holdout (highway 65, gravel 60 km/h) records of 20 s.
@@ -21,7 +21,6 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from tuner.io.save import save_recording_csv  # noqa: E402
 from truths import make_independent_case  # noqa: E402
-from truths.rig_cases import make_rig_case  # noqa: E402
 
 IDENTIFY = """[problem]
 name = "seat_without_its_end_stop"
@@ -60,7 +59,8 @@ def main(argv=None) -> int:
     out = Path(argv[0])
     write(make_independent_case([("power_law_blowoff", 0.5), ("smooth_dead_zone_chain", 0.5)], seed=9202),
           out / "compound")
-    write(make_rig_case(("friction",), strength=0.5, seed=9502), out / "ambiguous")
+    write(make_independent_case([("bouc_wen_hysteresis", 0.5), ("kelvin_voigt_cushion", 0.5)], [("base_drift", 0.7)],
+                                baseline="seat_linear", seed=9209), out / "ambiguous")
     write(make_independent_case([("hunt_crossley_stop", 0.6)], seed=9101), out / "misfit")
     (out / "misfit" / "identify.toml").write_text(IDENTIFY)
     print(f"wrote {out}/compound, {out}/ambiguous and {out}/misfit")
