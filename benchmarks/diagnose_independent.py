@@ -65,8 +65,9 @@ of 9210 no longer test a form the library lacks (the peak is Gaussian: the Karno
 decay and LuGre's bristles are not in the library). On the 36 seat_linear and rig development cases
 10 verdicts got better and none worse. Run here: other-form singles went from 8/11 to 10/11 (9110 and
 9111 exact), the rig's pivot friction (9502) from two names to coulomb_friction alone, compound sets
-stayed at 6/10 (9208's friction is now one name, but hysteresis takes a third rung for what the
-Gaussian peak leaves of the Karnopp law). The timing case took 52.4 s (41.5 s in the run before).
+stayed at 6/10 (9208's friction is now one name, but hysteresis takes a third rung, 46 % of what
+was left: the Karnopp law's stick phase or the mount's hardening, which the library's forms write
+otherwise; this run does not say which). The timing case took 52.4 s (41.5 s in the run before).
 Timed again with ``--timing-only`` on the same afternoon, this code took 54.8 and 54.8 s and the
 previous commit's code 56.8 and 48.7 s: the machine is shared, and none of the three forms is a
 candidate on the timing case's 001 seat, so the rise is the machine's, not the forms' cost.

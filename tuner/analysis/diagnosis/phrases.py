@@ -218,7 +218,8 @@ def ladder_sentence(ladder, base_gap, floor_gap, final, stop, opt: DiagnosisOpti
 
 # library names that, named together, describe one physical element (the later one refines the first)
 ONE_ELEMENT = {
+    # on a baseline with a Coulomb level of its own (the air seat's pivots) both are candidates
     ("coulomb_friction", "stiction"): "a Stribeck friction, a Coulomb level with static friction above it that "
-                                      "fades above the Stribeck velocity (stiction is the excess over a Coulomb "
-                                      "level, which this baseline lacks)",
+                                      "fades above the Stribeck velocity (coulomb_friction's own peak can "
+                                      "describe it alone)",
 }
