@@ -36,10 +36,19 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable
 
+import numba as nb
 import numpy as np
 
 from ..models.seat import kernel_terms as baseline_terms     # noqa: F401  (dx, dv, dy, seat_acc)
 from ..models.seat import saturation                           # noqa: F401
+
+
+@nb.njit(inline="always")
+def stribeck_decay(v, v_stribeck):
+    """exp(-(v / v_s)^2): how much of a static friction excess is left at sliding speed v (1 at rest),
+    the Gaussian Stribeck curve of ``stiction`` and of ``coulomb_friction``'s peak."""
+    r = v / v_stribeck
+    return np.exp(-r * r)
 
 STAGES = ("none", "deflection", "chain_rate", "force", "pan", "base")
 STRUCTURAL = ("pan", "base")          # at most one effect each in a combination

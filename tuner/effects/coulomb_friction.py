@@ -9,7 +9,7 @@ Why the peak is part of this effect and not a second one: on a baseline with no 
 friction that is missing is one physical element, and real sliding friction has static friction
 above its Coulomb level that fades over a Stribeck velocity (the Coulomb + Stribeck law of
 B. Armstrong-Helouvry, P. Dupont and C. Canudas de Wit, 1994, Automatica 30, 1083-1138, Gaussian
-decay as in ``stiction``). Written as two effects, a Stribeck friction took two rungs of the ladder
+decay, ``base.stribeck_decay``, as in ``stiction``). Written as two effects, a Stribeck friction took two rungs of the ladder
 and was named as two effects (``coulomb_friction + stiction``, on the independent benchmark's
 development seeds and on the Exudyn rig's pivot friction). ``stiction`` alone on such a baseline, a
 friction that vanishes when sliding, is no physical law, so it is a candidate only where the baseline
@@ -21,7 +21,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from .base import Effect, EffectParameter, saturation
+from .base import Effect, EffectParameter, saturation, stribeck_decay
 
 NAME = "coulomb_friction"
 PARAMETERS = (
@@ -37,8 +37,7 @@ PARAMETERS = (
 
 @nb.njit(inline="always")
 def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, f_coulomb, f_excess, v_stribeck):
-    r = v / v_stribeck
-    return ((f_coulomb + f_excess * np.exp(-r * r)) * saturation(v * fscale),)
+    return ((f_coulomb + f_excess * stribeck_decay(v, v_stribeck)) * saturation(v * fscale),)
 
 
 def fastest_rate(coef, eff, fscale):

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from .base import Effect, EffectParameter, saturation
+from .base import Effect, EffectParameter, saturation, stribeck_decay
 
 NAME = "stiction"
 PARAMETERS = (
@@ -26,8 +26,7 @@ PARAMETERS = (
 
 @nb.njit(inline="always")
 def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, f_excess, v_stribeck):
-    r = v / v_stribeck
-    return (f_excess * np.exp(-r * r) * saturation(v * fscale),)
+    return (f_excess * stribeck_decay(v, v_stribeck) * saturation(v * fscale),)
 
 
 def fastest_rate(coef, eff, fscale):
