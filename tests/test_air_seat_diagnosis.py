@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from tuner.effects import candidates_for, get_baseline, get_effect
-from tuner.effects.compose_air_seat import max_step, simulate_air_seat_effects
+from tuner.effects.compose_air_seat import composed_air_seat_model, max_step, simulate_air_seat_effects
 from tuner.models import air_seat
 from test_air_seat import _analytic_transmissibility, _fd_ratio, _linear_setup
 
@@ -165,3 +165,16 @@ def test_a_users_seat_file_makes_its_own_baseline(tmp_path):
     base = air_seat_baseline(air_seat.load_setup(seat))
     assert base.fixed["m_payload"] == 80.0 and str(seat) in base.description
     assert get_baseline("air_seat").fixed["m_payload"] == 75.0
+
+
+def test_the_kernel_cache_key_covers_every_module_an_effect_hook_calls(setup):
+    """The cached kernel's hash covers ``Model.depends``: an edit of a helper the hooks call
+    (``saturation``, ``stribeck_decay``) must compile afresh, as for the 001 seat's effect kernels."""
+    import inspect
+    import sys
+    model = composed_air_seat_model(setup, (get_effect("coulomb_friction"), get_effect("stiction")))
+    for effect in ("coulomb_friction", "stiction"):
+        module = sys.modules[get_effect(effect).module]
+        called = {inspect.getmodule(getattr(module, n).py_func).__name__
+                  for n in ("saturation", "stribeck_decay")}
+        assert called | {module.__name__} <= set(model.depends), (effect, called)

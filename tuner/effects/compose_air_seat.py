@@ -112,7 +112,9 @@ def composed_air_seat_model(setup, effects: tuple) -> Model:
         inputs=seat_model.inputs, outputs=OUTPUTS, rhs="composed_rhs", output_function="composed_outputs",
         constants=seat_model.constants,
         safe_coefficients=np.concatenate([seat_model.safe_coefficients] + [e.off_values() for e in effects]),
-        fastest_rate=rate, invalid=invalid, depends=seat_model.depends + tuple(e.module for e in effects),
+        fastest_rate=rate, invalid=invalid,
+        # the hooks' own modules and what they call (saturation, stribeck_decay), as compose.py lists them
+        depends=seat_model.depends + ("tuner.effects.base", "tuner.models.seat") + tuple(e.module for e in effects),
         source=seat_model.source + "\n" + _terms_source(effects), input_mode="linear", parallel="threads",
         description=f"002 air seat with {', '.join(e.name for e in effects) or 'no effect'}")
     _MODELS[key] = model
