@@ -250,7 +250,17 @@ def test_header_row_missing(tmp_path):
 def test_non_numeric_cell_names_line_and_column(tmp_path):
     lines = csv_text(signals(), comments=["c"]).splitlines()
     lines[10] = lines[10].rsplit(",", 2)[0] + ",oops," + lines[10].rsplit(",", 1)[1]
-    refused(write(tmp_path, "\n".join(lines)), "(line 11, column 'seat_acc')", "'oops' is not a number")
+    refused(write(tmp_path, "\n".join(lines)), "(line 11, column 'seat_acc')", "'oops' is not a number",
+            "with '.' as the decimal point (e.g. 0.25 or -1.5e-3)")
+
+
+def test_non_numeric_cell_in_a_decimal_comma_file_gives_examples_with_commas(tmp_path):
+    """The fix's examples are written the way the file writes its numbers (the German rig export)."""
+    lines = ["time;base_acc;seat_acc;travel"] + [f"{i * 0.005:.3f};0,1;0,2;0,003".replace(".", ",", 1)
+                                                  for i in range(400)]
+    lines[11] = lines[11].rsplit(";", 2)[0] + ";oops;" + lines[11].rsplit(";", 1)[1]
+    refused(write(tmp_path, "\n".join(lines)), "(line 12, column 'seat_acc')", "'oops' is not a number",
+            "with ',' as the decimal point (e.g. 0,25 or -1,5e-3)")
 
 
 def test_empty_cell(tmp_path):

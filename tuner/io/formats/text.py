@@ -229,11 +229,11 @@ def _numbers(cells, name, places, source, decimal, sep) -> np.ndarray:
         return np.array(cells, dtype=float)
     except ValueError:
         pass
-    point = "','" if decimal == "," else "'.'"
+    point, examples = ("','", "0,25 or -1,5e-3") if decimal == "," else ("'.'", "0.25 or -1.5e-3")
     for k, cell in enumerate(cells):
         if not _is_number(cell):
             what = "the cell is empty" if not cell.strip() else f"{cell.strip()!r} is not a number"
             raise RecordingError(f"{what}.", source=source, where=places.at(name, k),
                                  fix=f"write {name} as a plain decimal number with {point} as the decimal "
-                                     "point (e.g. 0.25 or -1.5e-3), or cut the bad rows.")
+                                     f"point (e.g. {examples}), or cut the bad rows.")
     raise AssertionError("unreachable: numpy refused a column that float() accepts")
