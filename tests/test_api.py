@@ -178,6 +178,8 @@ def test_simulate_air_seat_by_name_from_the_seat_file():
     assert np.std(hard["travel"]) < np.std(soft["travel"])            # more damping, less travel
     with pytest.raises(TunerInputError, match="did you mean 'k_cushion'"):
         tuner.simulate("air_seat", base_acc=base, fs_hz=fs, params={"k_cushon": 1e5})
+    with pytest.raises(TunerInputError, match="outside its physical range"):     # as `tuner simulate` refuses it
+        tuner.simulate("air_seat", base_acc=base, fs_hz=fs, params={"k_cushion": 1.0})
     with pytest.raises(TunerInputError, match="air seat"):
         tuner.simulate("seat", base_acc=base, fs_hz=fs, seat=air_seat.DEFAULT_SEAT)
     with pytest.raises(TunerInputError, match="diagnose"):

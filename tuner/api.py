@@ -232,12 +232,26 @@ class Simulation:
         return pd.DataFrame(cols)
 
 
-def _by_name(values, known, kind):
+def _by_name(values, known, kind, where="params"):
     values = dict(values or {})
     for k in values:
         if k not in known:
-            raise TunerInputError(f"unknown {kind} parameter {k!r}", where="params",
+            raise TunerInputError(f"unknown {kind} parameter {k!r}", where=where,
                                   fix=f"{_suggest(k, known)}the {kind} parameters are {', '.join(known)}")
+    return values
+
+
+def _air_seat_values(params, where="params") -> dict:
+    """``params`` (name -> SI value) checked against the air seat's names and physical ranges: what
+    ``simulate("air_seat")`` and ``tuner simulate --model air_seat`` both accept (``where``: the key
+    or flag the message names)."""
+    from .models import air_seat
+    values = _by_name(params, air_seat.PARAMETER_NAMES, "air-seat", where=where)
+    for name, value in values.items():
+        p = air_seat.PARAMETERS_BY_NAME[name]
+        why = p.outside(value)
+        if why:
+            raise TunerInputError(why, where=where, fix=f"give {name} a value in [{p.lower:g}, {p.upper:g}] {p.unit}")
     return values
 
 
@@ -329,7 +343,7 @@ def _simulate_air_seat(seat, params, outputs, effect, base, fs, units) -> Simula
         raise TunerInputError("effects are added to the air seat by the diagnosis, not by simulate", where="effect",
                               fix="leave effect= out, or run `tuner diagnose --model air_seat`")
     setup = air_seat.load_setup(seat) if seat is not None else air_seat.default_setup()
-    values = _by_name(params, air_seat.PARAMETER_NAMES, "air_seat")
+    values = _air_seat_values(params)
     outputs = tuple(outputs or ("seat_acc", "travel"))
     unknown = [o for o in outputs if o not in air_seat.OUTPUTS]
     if unknown:

@@ -358,22 +358,14 @@ def _set_values(items) -> dict:
 
 def _simulate_air_seat(args):
     import numpy as np
+    from .api import _air_seat_values
     from .io.load import load_recording
     from .io.recording import Recording
     from .io.save import save_recording_csv
     from .models import air_seat
     from .rig.hardpoints import read_seat
 
-    values = _set_values(args.set)
-    for name, value in values.items():
-        p = air_seat.PARAMETERS_BY_NAME.get(name)
-        if p is None:
-            raise TunerInputError(f"unknown air-seat parameter {name!r}", where="--set",
-                                  fix=f"the air seat has {', '.join(air_seat.PARAMETER_NAMES)}")
-        why = p.outside(value)
-        if why:
-            raise TunerInputError(why, where="--set",
-                                  fix=f"give {name} a value in [{p.lower:g}, {p.upper:g}] {p.unit}")
+    values = _air_seat_values(_set_values(args.set), where="--set")
     setup = read_seat(args.seat) if args.seat else air_seat.default_setup()
     rec = load_recording(args.recording, recording_map=args.map, min_duration_s=MIN_SIMULATE_S)
     _say_read_as([rec])
