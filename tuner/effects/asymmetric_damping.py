@@ -38,7 +38,7 @@ PARAMETERS = (
 )
 
 
-@nb.njit
+@nb.njit(inline="always")
 def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, asymmetry, q_rebound, q_compression):
     v_r = max(v, 0.0)
     v_c = min(v, 0.0)

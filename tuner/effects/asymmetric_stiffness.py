@@ -37,7 +37,7 @@ X_MAX_M = 0.04          # travel assumed for the stability estimate
 DENOMINATOR_MIN = 0.1   # 1 - b x held here: the column never closes
 
 
-@nb.njit
+@nb.njit(inline="always")
 def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, k2):
     b = k2 / k_s1 if k_s1 > 0.0 else 0.0
     return (k2 * x * x / max(1.0 - b * x, DENOMINATOR_MIN),)

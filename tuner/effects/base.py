@@ -43,7 +43,7 @@ from ..models.seat import kernel_terms as baseline_terms     # noqa: F401  (dx, 
 from ..models.seat import saturation                           # noqa: F401
 
 
-@nb.njit
+@nb.njit(inline="always")
 def stribeck_decay(v, v_stribeck):
     """exp(-(v / v_s)^2): how much of a static friction excess is left at sliding speed v (1 at rest),
     the Gaussian Stribeck curve of ``stiction`` and of ``coulomb_friction``'s peak."""

@@ -34,7 +34,7 @@ PARAMETERS = (
 )
 
 
-@nb.njit
+@nb.njit(inline="always")
 def hook(x, v, y, y_m, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, k_mount, c_mount):
     if k_mount > 1e300:                             # rigid mount: the baseline exactly
         return 0.0, 0.0

@@ -82,14 +82,10 @@ def _terms_source(effects) -> str:
               "    fscale = constants[0]"]
     ret = ", ".join([derivs[s] for s in states] + ["a_pan", "travel", "rate"])
     n = len(states)
-    # plain @nb.njit here and in the hooks, not inline="always": numba's own inlining copied _terms
-    # into each of the kernel's five calls (four RK4 stages, the outputs) before LLVM saw it; LLVM
-    # inlines them anyway, with the same arithmetic (the kernels' numbers are bit-identical) and the
-    # same run time, and a kernel compiles in about 60 % of the time (the timing case cold: 155 s, not 210 s)
     return "\n".join(imports) + f'''
 
 
-@nb.njit
+@nb.njit(inline="always")
 def _terms(states, inputs, coef, constants):
 {chr(10).join(unpack + lines)}
     return {ret}
@@ -102,13 +98,13 @@ def entry_points(terms: str, n: int) -> str:
     getd = "".join(f"t[{k}], " for k in range(n))
     return f'''
 
-@nb.njit
+@nb.njit(inline="always")
 def composed_rhs(states, inputs, coef, constants):
     t = {terms}(states, inputs, coef, constants)
     return ({getd})
 
 
-@nb.njit
+@nb.njit(inline="always")
 def composed_outputs(states, inputs, coef, constants):
     t = {terms}(states, inputs, coef, constants)
     return t[{n}], t[{n + 1}], t[{n + 2}]

@@ -58,7 +58,7 @@ def _terms_source(effects) -> str:
     return "\n".join(imports) + f'''
 
 
-@nb.njit
+@nb.njit(inline="always")
 def _set_terms(states, inputs, coef, constants):
     {''.join(s + ', ' for s in states)}= states
     {''.join(c + ', ' for c in coefs + params)}= coef

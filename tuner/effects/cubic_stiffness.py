@@ -15,7 +15,7 @@ PARAMETERS = (
 X_MAX_M = 0.04          # travel assumed for the stability estimate
 
 
-@nb.njit
+@nb.njit(inline="always")
 def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, k3):
     return (k3 * x * x * x,)
 

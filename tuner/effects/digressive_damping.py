@@ -24,7 +24,7 @@ PARAMETERS = (
 )
 
 
-@nb.njit
+@nb.njit(inline="always")
 def hook(v, dy, v_knee, slope_ratio):
     u = v - dy                                   # damper velocity of the linear damper, = F_c / C
     excess = max(abs(u) - v_knee, 0.0)

@@ -60,7 +60,7 @@ PARAMETERS = (
 )
 
 
-@nb.njit
+@nb.njit(inline="always")
 def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, gap, k_stop, ratio, progression, damping):
     d_r = max(x - ratio * gap, 0.0)            # into the rebound stop
     d_c = max(-x - gap, 0.0)                   # into the compression stop

@@ -26,7 +26,7 @@ PARAMETERS = (
 )
 
 
-@nb.njit
+@nb.njit(inline="always")
 def hook(x, v, acc, q, inv_m, r, r_rate, f_frame, zeta, m_frame):
     if f_frame > 1e300:                             # rigid frame: the baseline exactly
         return 0.0, 0.0, 0.0, x, v

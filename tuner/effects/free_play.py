@@ -18,7 +18,7 @@ PARAMETERS = (
 )
 
 
-@nb.njit
+@nb.njit(inline="always")
 def hook(y, half_gap):
     if y > half_gap:
         return y - half_gap

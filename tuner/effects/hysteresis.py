@@ -27,7 +27,7 @@ PARAMETERS = (
 V_MAX_M_S = 0.5       # relative speed assumed for the stability estimate of dz/dt
 
 
-@nb.njit
+@nb.njit(inline="always")
 def hook(x, v, y, z, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, f_max, delta, c_presliding):
     slip = v - z * abs(v)
     return f_max * z + c_presliding * slip, slip / delta

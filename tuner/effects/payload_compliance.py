@@ -35,7 +35,7 @@ PARAMETERS = (
 MIN_SECANT_SHARE = 0.25     # 1 + h u is held at this near densification: the spring at most 4x stiffer
 
 
-@nb.njit
+@nb.njit(inline="always")
 def hook(acc, u, u_rate, phi, f_payload, zeta, hardening):
     w = 2.0 * math.pi * f_payload
     spring = w * w * u / max(1.0 + hardening * u, MIN_SECANT_SHARE)

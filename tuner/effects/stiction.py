@@ -24,7 +24,7 @@ PARAMETERS = (
 )
 
 
-@nb.njit
+@nb.njit(inline="always")
 def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, f_excess, v_stribeck):
     return (f_excess * stribeck_decay(v, v_stribeck) * saturation(v * fscale),)
 
