@@ -82,6 +82,10 @@ def _terms_source(effects) -> str:
               "    fscale = constants[0]"]
     ret = ", ".join([derivs[s] for s in states] + ["a_pan", "travel", "rate"])
     n = len(states)
+    # numba's inline="always" copies _terms into each of the kernel's five calls (four RK4 stages, the
+    # outputs) and so compiles slowly (a kernel takes 5-10 s once); plain @nb.njit compiled in about 60 %
+    # of the time with bit-identical numbers, but LLVM then left the larger sets' terms as calls, and
+    # kernels with payload_compliance ran 30-45 % slower (2026-12-21): every later diagnosis pays that
     return "\n".join(imports) + f'''
 
 
