@@ -87,6 +87,20 @@ def make_backend(jobs: int | None = 1, backend: str | None = None, scheduler=Non
     raise ValueError(f"unknown backend {backend!r}; use 'serial', 'joblib' or 'dask'")
 
 
+def single_blas_thread():
+    """Limit BLAS (numpy's, scipy's LAPACK) to one thread from here on; returns the limiter (use it
+    as a context manager to restore the previous limits on exit, or drop it to keep the limit).
+
+    Why: tuner parallelises over candidates, parameter sets and records; a BLAS that also threads
+    each SVD of a least-squares polish oversubscribes the cores (on 2 cores, the benchmark's timing
+    diagnosis took 45 s with OpenBLAS's default 2 threads and 26 s with 1), and its sums, split by
+    thread count, made the fitted digits depend on the machine's core count. OpenBLAS's limit is
+    process-wide: set it where no other thread of tuner's is running a fit, or set it again to the
+    same value (a worker process)."""
+    from threadpoolctl import threadpool_limits
+    return threadpool_limits(limits=1, user_api="blas")
+
+
 def split_rows(n: int, parts: int) -> list[slice]:
     """Contiguous row slices, at most ``parts``, none empty."""
     parts = max(1, min(parts, n))

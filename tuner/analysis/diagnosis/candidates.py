@@ -8,6 +8,7 @@ from dataclasses import replace
 import numpy as np
 
 from ...effects.problem import EffectProblem, fit
+from ...parallel import single_blas_thread
 from .options import DiagnosisOptions
 from .report import CandidateResult
 from .signals import gap, wrms
@@ -23,6 +24,10 @@ def fit_candidate(base, effect, train, holdout, baseline_fit, seed_key, seed, op
     then ``simplest_form``. The scan's random points come from ``SeedSequence(seed,
     spawn_key=spawn_key or (7, seed_key))``, so a candidate's answer does not depend on which worker
     fits it."""
+    # a worker process of a dask or joblib backend fits with one BLAS thread too, as run_diagnosis's
+    # threads do (the same digits whichever backend fits it); kept, not restored: OpenBLAS's limit is
+    # process-wide and the worker's other threads may be fitting
+    single_blas_thread()
     t0 = time.perf_counter()
     problem = EffectProblem(base, effect, tuple(train), opt.skip_s)
     n_new = effect.n_params if added is None else added.n_params

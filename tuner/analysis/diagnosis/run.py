@@ -14,7 +14,7 @@ from ...effects.baselines import BASELINE_NAMES, Baseline
 from ...effects.baselines import NAMES as SEAT_KERNEL_NAMES
 from ...effects.problem import EffectProblem, fit
 from ...errors import TunerInputError
-from ...parallel import SerialBackend, make_backend
+from ...parallel import SerialBackend, make_backend, single_blas_thread
 from .candidates import fit_candidate, score_candidate
 from .coverage import travel_coverage
 from .ladder import band_gaps, climb
@@ -89,6 +89,11 @@ def run_diagnosis(train, holdout, *, model: str = "seat", seed: int = DEFAULT_SE
     e.g. dask) overrides ``jobs``: each candidate fit is one unit of work. ``options``: the thresholds
     (``DiagnosisOptions``; default its defaults), written into the report. Returns a ``DiagnosisReport``.
     """
+    with single_blas_thread():      # restored on return: the caller's BLAS threads are the caller's
+        return _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend, options)
+
+
+def _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend, options) -> DiagnosisReport:
     t_start = time.perf_counter()
     opt = DEFAULT_OPTIONS if options is None else options
     if not isinstance(opt, DiagnosisOptions):
