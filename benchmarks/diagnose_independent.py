@@ -71,6 +71,14 @@ otherwise; this run does not say which). The timing case took 52.4 s (41.5 s in 
 Timed again with ``--timing-only`` on the same afternoon, this code took 54.8 and 54.8 s and the
 previous commit's code 56.8 and 48.7 s: the machine is shared, and none of the three forms is a
 candidate on the timing case's 001 seat, so the rise is the machine's, not the forms' cost.
+Then (2026-12-21) the diagnosis fits with one BLAS thread (``tuner.parallel.single_blas_thread``): its
+candidates already ran in parallel threads, and OpenBLAS threading each least-squares SVD as well
+oversubscribed the 2 cores. The timing case went from 52.4 to 17.9 s (first use 219 to 121 s), this
+run from 14.5 to 10.3 min. The fitted digits moved in their last places, and two verdicts with it:
+9204 now names digressive_damping + end_stop, ambiguous with hysteresis (end_stop + hysteresis
+before; wrong both times), and 9205 names the same set with its third rung, time skew, now tied with
+three others (confidence 0.13). That proposed test "separates" the pair but favours stiction: both
+models' gaps on the truth are about 0.09 there. Nothing was tuned: the rules and seeds are unchanged.
 
     python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (15-25 minutes on 2 cores)
 """
