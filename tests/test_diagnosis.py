@@ -99,7 +99,14 @@ def test_null_case_is_none_and_jobs_do_not_change_it():
     assert "no one-third-octave band" in one.where["summary"].lower()
     ratios = [r["force_ratio"] for r in one.where["regimes"] if "force_ratio" in r]
     assert ratios and 0.6 < min(ratios) and max(ratios) < 1.6       # a correct model's force residual level
-    two = run_diagnosis(case.train, case.holdout, seed=7, jobs=2, effects=("stiction", "hysteresis"))
+    from threadpoolctl import threadpool_info, threadpool_limits
+    blas = lambda: {i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"}    # noqa: E731
+    seen = []
+    with threadpool_limits(limits=2, user_api="blas"):      # a caller's own BLAS threads
+        two = run_diagnosis(case.train, case.holdout, seed=7, jobs=2, effects=("stiction", "hysteresis"),
+                            progress=lambda msg: seen.append(blas()))
+        assert blas() == {2}                                # given back on return
+    assert seen and all(s == {1} for s in seen)             # the fits ran with one BLAS thread
     assert _strip_times(one.to_dict()) == _strip_times(two.to_dict())
 
 
