@@ -38,7 +38,7 @@ import numpy as np
 
 from ...effects import NONE
 from ...effects.problem import EffectProblem, fit
-from ...parallel import SerialBackend
+from ...parallel import SerialBackend, single_blas_thread
 from .noise import noise_floors
 from .options import DiagnosisOptions
 from .resample import BlockResampler
@@ -95,6 +95,7 @@ class SwappedSplit:
 def polish_swapped(problem, x, train, holdout, tol, max_iterations):
     """(problem on the holdout records, its polish from ``x`` (at most ``max_iterations``), the polished
     model's seat acceleration per train record)."""
+    single_blas_thread()        # a unit of work on the backend, as fit_candidate: see there
     on_holdout = problem.with_records(tuple(holdout))
     polished = fit(on_holdout, seed=0, starts=[x], tol=tol, max_iterations=max_iterations)   # a polish: deterministic
     sims = on_holdout.with_records(tuple(train)).simulate(polished.x[None, :])
