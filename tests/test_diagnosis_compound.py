@@ -143,6 +143,24 @@ def test_coulomb_friction_with_stiction_is_phrased_as_one_friction_law():
     assert "one element" not in alone
 
 
+def test_a_set_that_leaves_more_than_noise_says_so():
+    from types import SimpleNamespace
+
+    from tuner.analysis.diagnosis.phrases import ladder_sentence
+    final = SimpleNamespace(params={"F_coulomb_N": {"value": 20.0, "unit": "N"}})
+    rung = dict(effect="coulomb_friction", cumulative_shrink_pct=90.0, excess_shrink_pct=95.0, share_of_left_pct=90.0,
+                ambiguous_with=[])
+    # gap 0.01 over a floor of 0.001: 10x, above none_ratio (2x): not explained to the noise
+    far = ladder_sentence([dict(rung, gap_after=0.01)], 0.1, 0.001, final, "stop", DiagnosisOptions())
+    assert "What is left, 10.0x the noise floor, is more than noise" in far
+    # 1.5x: within the none rule's 2x, nothing to add
+    near = ladder_sentence([dict(rung, gap_after=0.0015)], 0.1, 0.001, final, "stop", DiagnosisOptions())
+    assert "What is left" not in near
+    # the threshold is the option's, not a constant of the phrase
+    loose = ladder_sentence([dict(rung, gap_after=0.01)], 0.1, 0.001, final, "stop", DiagnosisOptions(none_ratio=20.0))
+    assert "What is left" not in loose
+
+
 # ----- the bootstrap ----------------------------------------------------------------------------
 def test_the_bootstrap_tells_a_better_model_from_an_equal_one():
     rng = np.random.default_rng(62)

@@ -204,6 +204,13 @@ def ladder_sentence(ladder, base_gap, floor_gap, final, stop, opt: DiagnosisOpti
                           for r in ladder)
         text += f". Ladder: {steps}"
     text += f". Fitted: {_params_text(final.params)}."
+    left = last["gap_after"] / floor_gap if floor_gap > 0 else math.inf
+    if left > opt.none_ratio:
+        text += (f" What is left, {left:.1f}x the noise floor, is more than noise (the verdict says none at "
+                 f"{opt.none_ratio:g}x): the named effects hold most of the difference, not all of it. The rig has "
+                 f"more than they say, or the same effects in forms the library writes otherwise; then a later rung "
+                 f"can stand for the shape of an earlier one (the proposed test, and --swapped-split, check the ladder "
+                 f"on other records).")
     for r in ladder:
         if r["ambiguous_with"]:
             text += (f" {r['effect']} cannot be told apart from {', '.join(r['ambiguous_with'])} on this holdout "

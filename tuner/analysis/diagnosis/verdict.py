@@ -59,7 +59,7 @@ def ladder_entries(climb, base_gap, floor_gap, swap_floor=None) -> list:
 
 def decide(results, climb, base_gap, floor_gap, opt: DiagnosisOptions, swap_floor=None) -> dict:
     """The verdict dict (effect, effects, ambiguous_with, confidence, shrink_pct, excess_shrink_pct,
-    gap_over_noise, runner_up, stop, summary) from the one-candidate results, the ladder and the
+    gap_over_noise, left_over_noise (the last rung's gap over the noise floor), runner_up, stop, summary) from the one-candidate results, the ladder and the
     baseline's holdout gap and noise floor [-]."""
     ratio = base_gap / floor_gap if floor_gap > 0 else math.inf
     excess = base_gap - floor_gap
@@ -73,6 +73,8 @@ def decide(results, climb, base_gap, floor_gap, opt: DiagnosisOptions, swap_floo
     ladder = ladder_entries(climb, base_gap, floor_gap, swap_floor)
     last = climb.rungs[-1] if climb.rungs else None
     total = (base_gap - last.gap_after) / excess if last is not None and excess > 0 else 0.0
+    if last is not None:        # what the set leaves, in noise floors (at most none_ratio: explained to the noise)
+        common["left_over_noise"] = last.gap_after / floor_gap if floor_gap > 0 else math.inf
     if last is None or total < opt.min_excess_shrink:
         return {"effect": "unexplained", "effects": ladder, "ambiguous_with": [], "confidence": None,
                 "shrink_pct": 100.0 * (1.0 - last.gap_after / base_gap) if last else (runner.shrink_pct if runner else 0.0),
