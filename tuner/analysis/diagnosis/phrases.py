@@ -207,10 +207,10 @@ def ladder_sentence(ladder, base_gap, floor_gap, final, stop, opt: DiagnosisOpti
     left = last["gap_after"] / floor_gap if floor_gap > 0 else math.inf
     if left > opt.none_ratio:
         text += (f" What is left, {left:.1f}x the noise floor, is more than noise (the verdict says none at "
-                 f"{opt.none_ratio:g}x): the named effects hold most of the difference, not all of it. The rig has "
-                 f"more than they say, or the same effects in forms the library writes otherwise; then a later rung "
-                 f"can stand for the shape of an earlier one (the proposed test, and --swapped-split, check the ladder "
-                 f"on other records).")
+                 f"{opt.none_ratio:g}x): the named effects hold most of the difference, not all of it. The records hold "
+                 f"more than they say, or the same effects in forms the library writes otherwise")
+        text += ("; then a later rung can stand for the shape of an earlier one (the proposed test, and "
+                 "--swapped-split, check the ladder on other records)." if len(ladder) > 1 else ".")
     for r in ladder:
         if r["ambiguous_with"]:
             text += (f" {r['effect']} cannot be told apart from {', '.join(r['ambiguous_with'])} on this holdout "
