@@ -130,6 +130,11 @@ def test_diagnose_on_bundled_story_writes_the_report(tmp_path):
     assert {"baseline", "where", "candidates", "verdict"} <= set(doc)
     assert doc["verdict"]["effect"] == "none"          # the bundled data are made by the 001 model itself
     assert (tmp_path / "plots" / "diagnosis_psd.png").exists()
+    assert doc["options"]["swapped_split"] == 1           # on by default; --no-swapped-split turns it off
+    r = tuner("diagnose", "--train", paths["highway_85kmh"], "--holdout", paths["gravel_60kmh"],
+              "--effects", "end_stop", "--no-swapped-split", "--json", tmp_path / "plain.json")
+    assert r.returncode == 0, r.stderr
+    assert json.loads((tmp_path / "plain.json").read_text())["options"]["swapped_split"] == 0
     r = tuner("diagnose", "--train", paths["highway_85kmh"], "--holdout", paths["gravel_60kmh"],
               "--effects", "end_stops", "--json", tmp_path / "x.json")
     assert r.returncode == 2 and "did you mean" not in r.stderr and "end_stop" in r.stderr

@@ -82,8 +82,8 @@ def test_the_swapped_polish_recovers_the_truth_and_fits_the_train_records():
     from test_diagnosis_compound import make_records
     from tuner.analysis.diagnosis import run_diagnosis
     train, holdout, truth, _ = make_records(("end_stop",), 0.5, 66)
-    rep = run_diagnosis(train, holdout, seed=5, jobs=2, effects=("end_stop", "stiction", "payload_compliance"),
-                        options=DiagnosisOptions(swapped_split=1))
+    rep = run_diagnosis(train, holdout, seed=5, jobs=2, effects=("end_stop", "stiction", "payload_compliance"))
+    assert rep.options.swapped_split == 1                      # the default
     v = rep.verdict
     assert [e["effect"] for e in v["effects"]] == ["end_stop"]
     sw = v["effects"][0]["swapped_split"]
@@ -94,6 +94,7 @@ def test_the_swapped_polish_recovers_the_truth_and_fits_the_train_records():
     assert abs(fitted_on_holdout / truth["end_stop"][0, 0] - 1.0) < 0.1
     assert 0.0 < v["confidence_swapped"] <= 1.0
     assert "each other's roles" in rep.summary
-    plain = run_diagnosis(train, holdout, seed=5, jobs=2, effects=("end_stop", "stiction", "payload_compliance"))
+    plain = run_diagnosis(train, holdout, seed=5, jobs=2, effects=("end_stop", "stiction", "payload_compliance"),
+                          options=DiagnosisOptions(swapped_split=0))
     assert "swapped_split" not in plain.verdict["effects"][0] and plain.verdict["confidence_swapped"] is None
     assert [e["effect"] for e in plain.verdict["effects"]] == ["end_stop"]

@@ -123,8 +123,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--propose-test", type=Path, default=None, metavar="DIR",
                    help="write the rig input that best separates the top candidates (proposed_test.csv, .json)")
     p.add_argument("--out", type=Path, default=None, help="folder for the plots")
-    p.add_argument("--swapped-split", action="store_true",
-                   help="re-check each rung with train and holdout in each other's roles (about half as much time again)")
+    p.add_argument("--swapped-split", action=argparse.BooleanOptionalAction, default=True,
+                   help="re-check each rung with train and holdout in each other's roles (default; about an eighth "
+                        "more time); --no-swapped-split: the holdout bootstrap alone")
     p.add_argument("--seed", type=_seed, default=DEFAULT_SEED)
     p.add_argument("--jobs", type=_jobs, default=2)
     p.add_argument("--backend", choices=("auto", "serial", "joblib", "dask"), default="auto",

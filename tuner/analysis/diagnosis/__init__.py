@@ -25,7 +25,7 @@
    refitted jointly on top of the set so far (``tuner.effects.sets.EffectSet``: one composed kernel),
    while the next rung lowers the holdout gap beyond the block bootstrap's spread (``resample.py``)
    and what is left is above the noise; ties the bootstrap cannot split are reported as
-   ``ambiguous_with``, with a confidence. Opt-in (``swapped_split``, ``split.py``): each rung
+   ``ambiguous_with``, with a confidence. And (``split.py``; ``swapped_split=0`` turns it off) each rung
    re-checked with train and holdout in each other's roles, and ties where the splits disagree.
 5. **How far.** Holdout gap before and after each rung, in percent, per record, per band and
    overall; and the error of the ISO 2631-1 Wk weighted RMS of the seat acceleration, per record.

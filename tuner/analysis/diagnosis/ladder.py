@@ -13,14 +13,14 @@ most. Climbing stops when
   ``min_rung_gain_floors`` noise floors: the rule is stated in the noise floor and the resampling
   spread, not as a share of what is left (in the benchmark, true second effects removed 32-80 % of
   what was left and look-alikes 26-51 %: no share separates them), or
-- with the swapped split (``split.py``, opt-in), the best next candidate makes it worse beyond its
+- on the swapped split (``split.py``, on by default), the best next candidate makes it worse beyond its
   spread, or
 - ``max_effects`` rungs are reached.
 
 Ambiguity: at each rung, the candidates whose gap the bootstrap cannot tell apart from the best
 one are tied; the tied candidate with the fewest added parameters is taken (then the lowest gap),
 and the others are reported as ``ambiguous_with`` -- not a silent parsimony pick. With the swapped
-split (``split.py``, opt-in: train and holdout in each other's roles), so are those of the best
+split (``split.py``: train and holdout in each other's roles), so are those of the best
 one's nearest rivals that it ranks above it beyond its spread (the order flips with the records fitted); they are
 flagged, not picked: when the first version let them into the parsimony pick, a development case
 took time skew (1 parameter, the swapped split's favourite) over an end stop that the holdout ranked

@@ -122,11 +122,11 @@ class DiagnosisOptions:
                                          "a further rung must lower the holdout gap by at least this many noise "
                                          "floors (and beyond its resampling spread): a gain smaller than what "
                                          "sensor noise alone leaves is no evidence of an effect")
-    swapped_split: int = option(0, Interval(0, 1, "both", integer=True), "-",
-                                "1: re-check each rung with train and holdout in each other's roles (split.py); "
-                                "off by default: it costs about half as much time again (the benchmark's 5 x 40 s "
-                                "timing case: 61.9 s with it, 41.5 s without, limit 60 s) and changed one of 64 "
-                                "development verdicts")
+    swapped_split: int = option(1, Interval(0, 1, "both", integer=True), "-",
+                                "1: re-check each rung with train and holdout in each other's roles (split.py: the "
+                                "issue's confidence from train/holdout splits); 0: the holdout bootstrap alone. "
+                                "About an eighth more time (the benchmark's 5 x 40 s timing case: 23.1 and 20.8 s "
+                                "with it, 21.4 and 18.4 s without); on 64 development cases one verdict better, none worse")
     split_rivals: int = option(1, Interval(0, None, "left", integer=True), "-",
                                "per rung, the nearest rivals of the best candidate re-checked with train and "
                                "holdout in each other's roles (split.py), besides the rung's pick: a polish each "

@@ -6,8 +6,9 @@ fitted. The swapped split asks that: a model fitted on train is polished on the 
 (all parameters free, from its train fit: the same minimum when the model is right, so one polish
 suffices) and scored on the train records, with the train records' own block bootstrap.
 
-On with ``DiagnosisOptions(swapped_split=1)`` (``tuner diagnose --swapped-split``); off by default
-for its time (below). What it changes (``ladder.climb``):
+On by default; off with ``DiagnosisOptions(swapped_split=0)`` (``tuner diagnose --no-swapped-split``).
+It was opt-in for its time until the diagnosis fitted with one BLAS thread (below). What it changes
+(``ladder.climb``):
 
 - a candidate the holdout ranks below the best is still reported with it (``ambiguous_with``; the
   holdout's pick stands) when, on the swapped split, it is better beyond the spread: the splits order
@@ -26,11 +27,17 @@ changed. A rung that stands in for a form the library lacks gains on the swapped
 on the holdout (the form error is systematic, so it generalises): the split is no cure for that
 kind of over-naming.
 
+Measured again on the same 64 cases after the one-BLAS-thread change (2026-12-21): the same one
+verdict better (the free play stopped), one more ambiguity flagged (end stop ~ time skew on a zener
+foam + Hunt-Crossley stop + time skew case, still named exactly), none worse.
+
 Cost: one polish per checked model (the rung's pick, its ``split_rivals`` nearest rivals and the
-baseline), from a point already near its minimum, at most ``split_max_iterations``: 20 s over
-the three rungs of 5 records x 40 s, which took the whole diagnosis to 61.9 s in the benchmark (41.5 s without
-it; the benchmark's limit is 60 s). A capped polish stays nearer its train fit, which flatters it on the train
-records: the cap makes the check more lenient, never stricter.
+baseline), from a point already near its minimum, at most ``split_max_iterations``. First measured
+at 20 s over the three rungs of 5 records x 40 s (the whole diagnosis 61.9 s against 41.5 s, over the
+benchmark's 60 s limit), so it was opt-in. With one BLAS thread per fit the same case took 23.1 and
+20.8 s with it, 21.4 and 18.4 s without (interleaved on a shared machine), and the 64 development cases' median rose
+4 %: the threads had mostly been fighting over the polishes' SVDs. A capped polish stays nearer its
+train fit, which flatters it on the train records: the cap makes the check more lenient, never stricter.
 """
 from __future__ import annotations
 
