@@ -79,8 +79,16 @@ run from 14.5 to 10.3 min. The fitted digits moved in their last places, and two
 before; wrong both times), and 9205 names the same set with its third rung, time skew, now tied with
 three others (confidence 0.13). That proposed test "separates" the pair but favours stiction: both
 models' gaps on the truth are about 0.09 there. Nothing was tuned: the rules and seeds are unchanged.
+Then (2026-12-21, later; developed on seeds 1-2, then run here) the swapped split became the default:
+with one BLAS thread it costs about an eighth more time, and on the 64 development cases it made one
+verdict better and none worse. Run here: every verdict the same but the rig's friction + stops (9506),
+whose ladder now stops at two rungs (payload_compliance made the model worse with the roles swapped),
+still unexplained. The timing case took 21.8 s (first use 128 s), the run 6.6 min. The verdict now
+also says when its set leaves more than 2x the noise floor (``left_over_noise``): 18 of the 30 named
+sets do, among them every set scored wrong or acceptable but two: 9302's end_stop + gain_error
+(wrong, 1.3x) and 9210's asymmetric_stiffness for the air spring (acceptable, 1.8x).
 
-    python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (15-25 minutes on 2 cores)
+    python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (7-15 minutes on 2 cores)
 """
 from __future__ import annotations
 
