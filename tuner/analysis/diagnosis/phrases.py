@@ -209,8 +209,8 @@ def ladder_sentence(ladder, base_gap, floor_gap, final, stop, opt: DiagnosisOpti
         text += (f" What is left, {left:.1f}x the noise floor, is more than noise (the verdict says none at "
                  f"{opt.none_ratio:g}x): the named effects hold most of the difference, not all of it. The records hold "
                  f"more than they say, or the same effects in forms the library writes otherwise")
-        text += ("; then a later rung can stand for the shape of an earlier one (the proposed test, and "
-                 "--swapped-split, check the ladder on other records)." if len(ladder) > 1 else ".")
+        # not a cure, a caution: such a rung gains on the swapped split too (split.py), so only the words can warn
+        text += ("; then a later rung can stand for the shape of an earlier one." if len(ladder) > 1 else ".")
     for r in ladder:
         if r["ambiguous_with"]:
             text += (f" {r['effect']} cannot be told apart from {', '.join(r['ambiguous_with'])} on this holdout "
