@@ -83,7 +83,7 @@ Then (2026-12-21, later; developed on seeds 1-2, then run here) the swapped spli
 with one BLAS thread it costs about an eighth more time, and on the 64 development cases it made one
 verdict better and none worse. Run here: every verdict the same but the rig's friction + stops (9506),
 whose ladder now stops at two rungs (payload_compliance made the model worse with the roles swapped),
-still unexplained. The timing case took 21.8 s (first use 128 s), the run 6.6 min. The verdict now
+still unexplained. The timing case took 20.3 s (first use 120 s; 21.8 and 128 s in a run an hour earlier), the run 6.8 min. The verdict now
 also says when its set leaves more than 2x the noise floor (``left_over_noise``): 18 of the 30 named
 sets do, among them every set scored wrong or acceptable but two: 9302's end_stop + gain_error
 (wrong, 1.3x) and 9210's asymmetric_stiffness for the air spring (acceptable, 1.8x).
