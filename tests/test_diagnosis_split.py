@@ -98,3 +98,38 @@ def test_the_swapped_polish_recovers_the_truth_and_fits_the_train_records():
                           options=DiagnosisOptions(swapped_split=0))
     assert "swapped_split" not in plain.verdict["effects"][0] and plain.verdict["confidence_swapped"] is None
     assert [e["effect"] for e in plain.verdict["effects"]] == ["end_stop"]
+
+
+# ----- a rung's gain must be its member's own ------------------------------------------------------
+def two_rungs(gap_without_added):
+    """end_stop, then gain_error on top: the set's fit lowers the holdout gap from 0.2 to 0.1 (100 noise
+    floors of 0.001, far beyond the bootstrap's spread); ``gap_without_added``: the gap of that fit with
+    the gain error taken out again."""
+    from tuner.effects.faults import FAULTS
+    from tuner.effects.sets import EffectSet
+    stop, fault = get_effect("end_stop"), FAULTS["gain_error"]
+    singles = [candidate("end_stop", 0.2), ({"effect": EffectSet((fault,)), "sims": [np.zeros(3)]},
+                                            SimpleNamespace(effect="gain_error", holdout_gap=0.9))]
+    both = EffectSet((stop, fault))
+    holdout = FakeResamples({"baseline": (1.0, 0.01), "end_stop": (0.2, 0.01), "gain_error": (0.9, 0.01),
+                             both.name: (0.1, 0.01)})
+
+    def fit_next(rung, present, start, nxt):
+        return [{"effect": EffectSet(tuple(present) + (c,)), "sims": [np.zeros(3)]} for c in nxt]
+
+    def score(raw):
+        return SimpleNamespace(effect=raw["effect"].name, holdout_gap=holdout.stats[raw["effect"].name][0])
+
+    return climb(singles, fit_next, score, holdout, None, 1.0, 0.001, OPT,
+                 without_added=lambda raw, level: gap_without_added)
+
+
+def test_a_rung_whose_gain_is_a_better_fit_of_the_set_below_is_not_named():
+    # taking the gain error out of the set's fit leaves the gap at 0.1: the 100 floors came from the
+    # end stop's parameters refitted, not from the fault
+    out = two_rungs(0.1 + 0.5e-3)
+    assert [r.added for r in out.rungs] == ["end_stop"]
+    assert "of its own" in out.stop and "0.5 of its own" in out.stop
+    # taken out, the gap goes back to 0.2: the fault's own gain is the whole 100 floors
+    out = two_rungs(0.2)
+    assert [r.added for r in out.rungs] == ["end_stop", "gain_error"]

@@ -13,6 +13,11 @@ most. Climbing stops when
   ``min_rung_gain_floors`` noise floors: the rule is stated in the noise floor and the resampling
   spread, not as a share of what is left (in the benchmark, true second effects removed 32-80 % of
   what was left and look-alikes 26-51 %: no share separates them), or
+- (after the first rung) the best next candidate's own part of that gain is less than
+  ``min_rung_gain_floors`` noise floors: at its fit, the set without it (the others at their values
+  there) is simulated again. The rung's fit refits every parameter from a scan of the new member's,
+  so it can land in a better minimum of the set below; that gain is the set's, not the member's (in
+  the benchmark a seat gain error of 8e-5, 0.008 %, was named for 3.9 noise floors after an end stop), or
 - on the swapped split (``split.py``, on by default), the best next candidate makes it worse beyond its
   spread, or
 - ``max_effects`` rungs are reached.
@@ -67,13 +72,14 @@ class Climb:
 
 
 def climb(singles, fit_next, score, resampler, base_sims, base_gap, floor_gap, opt: DiagnosisOptions,
-          refloor=None, swapped=None) -> Climb:
+          refloor=None, swapped=None, without_added=None) -> Climb:
     """Forward selection. ``singles``: [(raw, result)] of the one-candidate fits; ``fit_next(rung_index,
     members, start_raw, candidates)`` -> raws of members + each candidate fitted from ``start_raw``;
     ``score(raw)`` -> CandidateResult; ``base_sims``: the baseline's holdout seat acceleration;
     ``refloor(raws)`` -> the noise floor [-] re-estimated with the rungs' fits (a set that fits
     better shows more of the sensor noise; see ``noise.py``); ``swapped``: a ``split.SwappedSplit``
-    (None, the default of ``run_diagnosis``: the holdout bootstrap alone).
+    (None: the holdout bootstrap alone); ``without_added(raw, level_raw)`` -> the holdout gap [-] of
+    ``raw``'s fit with its added member taken out (None: not checked).
 
     Every candidate is tried on every rung: an effect of the truth may not help at all alone while
     another is missing (a Hunt-Crossley stop under an unmodelled foam cushion made the holdout gap
@@ -125,6 +131,13 @@ def climb(singles, fit_next, score, resampler, base_sims, base_gap, floor_gap, o
             out.stop = (f"the best next candidate, {name}, lowers the holdout gap by {removed / floor_gap:.2g} noise "
                         f"floor(s) (a rung must gain {opt.min_rung_gain_floors:g})")
             break
+        if r > 0 and without_added is not None:
+            own = without_added(raw, level_raw) - res.holdout_gap
+            if own < opt.min_rung_gain_floors * floor_gap:
+                out.stop = (f"the best next candidate, {name}, lowers the holdout gap by {removed / floor_gap:.2g} noise "
+                            f"floor(s), but by {own / floor_gap:.2g} of its own: at its fit, taking it out again costs "
+                            f"less than {opt.min_rung_gain_floors:g} (the rest is a better fit of the set below it)")
+                break
         confidence = boot.share_best(res.effect, [p[2].effect for p in finite])
         checked = None
         if swapped is not None:

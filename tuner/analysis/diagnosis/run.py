@@ -157,11 +157,20 @@ def _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend
                                                    _seed_key(c), seed, opt, added=c,
                                                    spawn_key=(8, rung, _seed_key(c))), nxt)
 
+    def without_added(raw, level):
+        """Holdout gap [-] of ``raw``'s fit with its newly added member taken out (the set below it, ``level``,
+        at ``raw``'s values of the other parameters): what the rung's fit gains without that member."""
+        n_new = added_member(raw["effect"]).n_params
+        x = raw["fit"].x[:len(raw["fit"].x) - n_new]
+        sims = level["problem"].with_records(tuple(holdout)).simulate(x[None, :])
+        return float(np.mean([gap(s["seat_acc"][0], rec.seat_acc, k) for s, rec in zip(sims, holdout)]))
+
     swapped = (SwappedSplit(base, train, holdout, baseline_fit.x, fs, k, opt,
                             np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(9,))), backend=backend)
                if opt.swapped_split else None)
     ladder = climb([(r, score(r)) for r in raws], fit_next, score, resampler, base_sim, base_gap, floor_gap, opt,
-                   refloor=lambda fits: float(np.mean(floors_with(raws + fits)[0])), swapped=swapped)
+                   refloor=lambda fits: float(np.mean(floors_with(raws + fits)[0])), swapped=swapped,
+                   without_added=without_added)
     # every number against the final noise floor (the best-fitting set shows the most of the sensor noise)
     if ladder.rungs:
         floors, noise_psd, seat_noise = floors_with(raws + [r.raw for r in ladder.rungs])
