@@ -87,6 +87,16 @@ still unexplained. The timing case took 20.3 s (first use 120 s; 21.8 and 128 s 
 also says when its set leaves more than 2x the noise floor (``left_over_noise``): 18 of the 30 named
 sets do, among them every set scored wrong or acceptable but two: 9302's end_stop + gain_error
 (wrong, 1.3x) and 9210's asymmetric_stiffness for the air spring (acceptable, 1.8x).
+Then (2026-12-21, later) a rung must gain one noise floor of its own: the rung's fit is simulated
+again with its member taken out (``ladder.climb``). Found reading 9302's verdict here: its gain
+error, fitted at 8e-5 (0.008 %), was credited with 3.9 noise floors that came from the end stop's
+parameters landing in a better minimum when the set was refitted. Then checked on the 64
+development cases (seeds 1-2): one verdict better (a 1.6-floor hysteresis rung on an air-spring
+single, 0.07 floor of its own), none worse. Run here: 9302 names end_stop alone (the gain error's own
+part: -0.0002 floor), weak cases 4/4 exact; every other verdict and digit the same. Compound sets
+stay at 6/10: the spurious third rungs of 9207 and 9208 gain more than a floor of their own. The
+timing case took 21.6 s (first use 123 s), the run 6.4 min. Of the 30 named sets 19 leave more than
+2x the noise floor; the named sets that are not exact are all among them but 9210's (1.8x).
 
     python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (7-15 minutes on 2 cores)
 """
