@@ -129,7 +129,7 @@ def test_a_rung_whose_gain_is_a_better_fit_of_the_set_below_is_not_named():
     # end stop's parameters refitted, not from the fault
     out = two_rungs(0.1 + 0.5e-3)
     assert [r.added for r in out.rungs] == ["end_stop"]
-    assert "of its own" in out.stop and "0.5 of its own" in out.stop
+    assert "but 0.5 of them are its own" in out.stop
     # taken out, the gap goes back to 0.2: the fault's own gain is the whole 100 floors
     out = two_rungs(0.2)
     assert [r.added for r in out.rungs] == ["end_stop", "gain_error"]

@@ -135,8 +135,9 @@ def climb(singles, fit_next, score, resampler, base_sims, base_gap, floor_gap, o
             own = without_added(raw, level_raw) - res.holdout_gap
             if own < opt.min_rung_gain_floors * floor_gap:
                 out.stop = (f"the best next candidate, {name}, lowers the holdout gap by {removed / floor_gap:.2g} noise "
-                            f"floor(s), but by {own / floor_gap:.2g} of its own: at its fit, taking it out again costs "
-                            f"less than {opt.min_rung_gain_floors:g} (the rest is a better fit of the set below it)")
+                            f"floor(s), but {own / floor_gap:.2g} of them are its own (taken out again at its fit, the "
+                            f"gap rises by less than the {opt.min_rung_gain_floors:g} a rung must gain): the rest is a "
+                            f"better fit of the set below it")
                 break
         confidence = boot.share_best(res.effect, [p[2].effect for p in finite])
         checked = None
