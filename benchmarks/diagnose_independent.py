@@ -93,9 +93,12 @@ error, fitted at 8e-5 (0.008 %), was credited with 3.9 noise floors that came fr
 parameters landing in a better minimum when the set was refitted. Then checked on the 64
 development cases (seeds 1-2): one verdict better (a 1.6-floor hysteresis rung on an air-spring
 single, 0.07 floor of its own), none worse. Run here: 9302 names end_stop alone (the gain error's own
-part: -0.0002 floor), weak cases 4/4 exact; every other verdict and digit the same. Compound sets
+part: -0.0002 floor), weak cases 4/4 exact; every other verdict and digit the same. The rig's
+friction + stops (9506) stops at the same two rungs for this reason now, before the swapped split
+sees its third candidate (payload_compliance: 14 floors, -0.015 of them its own). Compound sets
 stay at 6/10: the spurious third rungs of 9207 and 9208 gain more than a floor of their own. The
-timing case took 21.6 s (first use 123 s), the run 6.4 min. Of the 30 named sets 19 leave more than
+timing case took 20.3 s (first use 117 s; 21.6 and 123 s in the run before the stop reason's
+rewording, which moved no number), the run 6.3 min. Of the 30 named sets 19 leave more than
 2x the noise floor; the named sets that are not exact are all among them but 9210's (1.8x).
 
     python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (7-15 minutes on 2 cores)
