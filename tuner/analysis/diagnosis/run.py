@@ -162,8 +162,10 @@ def _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend
         at ``raw``'s values of the other parameters): what the rung's fit gains without that member."""
         n_new = added_member(raw["effect"]).n_params
         x = raw["fit"].x[:len(raw["fit"].x) - n_new]
-        sims = level["problem"].with_records(tuple(holdout)).simulate(x[None, :])
-        return float(np.mean([gap(s["seat_acc"][0], rec.seat_acc, k) for s, rec in zip(sims, holdout)]))
+        sims = [s["seat_acc"][0] for s in level["problem"].with_records(tuple(holdout)).simulate(x[None, :])]
+        if not all(np.all(np.isfinite(a)) for a in sims):
+            return math.inf     # the set below cannot even be simulated there: the member is needed (as score_candidate)
+        return float(np.mean([gap(a, rec.seat_acc, k) for a, rec in zip(sims, holdout)]))
 
     swapped = (SwappedSplit(base, train, holdout, baseline_fit.x, fs, k, opt,
                             np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(9,))), backend=backend)
