@@ -267,3 +267,30 @@ def test_coulomb_friction_with_its_peak_is_001s_friction_plus_stiction(base_acc)
     np.testing.assert_allclose(a["seat_acc"], b["seat_acc"], rtol=0, atol=1e-9 * scale)
     plain = simulate_effect(get_effect("coulomb_friction"), lin, np.array([[15.0, 0.0, 0.01]]), base_acc, 200.0)
     assert np.max(np.abs(plain["seat_acc"] - a["seat_acc"])) > 1e-3 * scale     # the peak is felt
+
+
+def test_blow_off_valve_is_the_piecewise_knee_it_smooths():
+    """A compression blow-off written with the smoothed hinge: no force at rest, the side's own slope
+    C_s (1 - a) well below the knee, the slope C_s (1 - a)(1 - b) well above it (the piecewise-linear
+    blow-off valve of Dixon's handbook, the limit the smooth knee tends to), the rebound side untouched,
+    and a force that never turns back, however strong the blow-off and the asymmetry."""
+    from tuner.effects.asymmetric_damping import hook
+
+    c_s, v_k = 800.0, 0.05
+
+    def damper(v, a, s_r, s_c):             # the direct C_s v plus the effect's added force [N]
+        return c_s * v + hook(0.0, v, 0.0, 0.0, 0.0, 0.0, 0.0, c_s, 0.0, 0.0, 0.0, 1.0, a, s_r, s_c, v_k)[0]
+
+    a, b = 0.2, 0.6
+    assert damper(0.0, a, 0.0, -b) == 0.0
+    slope = lambda v1, v2: (damper(v2, a, 0.0, -b) - damper(v1, a, 0.0, -b)) / (v2 - v1)
+    assert slope(-0.002, -0.001) == pytest.approx(c_s * (1 - a), rel=0.02)
+    assert slope(-0.6, -0.5) == pytest.approx(c_s * (1 - a) * (1 - b), rel=0.01)
+    assert damper(0.3, a, 0.0, -b) == pytest.approx(c_s * (1 + a) * 0.3, rel=1e-12)
+    # far above the knee, the force is the piecewise valve's, offset by the knee's smoothing alone
+    piecewise = -c_s * (1 - a) * (v_k + (1 - b) * (0.5 - v_k))
+    assert damper(-0.5, a, 0.0, -b) == pytest.approx(piecewise, rel=2e-3)
+    v = np.linspace(-1.0, 1.0, 4001)
+    for a_, s in ((0.9, -0.9), (-0.9, -0.9), (0.0, -0.9)):
+        f = np.array([damper(x, a_, s, s) for x in v])
+        assert np.all(np.diff(f) > 0.0)

@@ -160,9 +160,16 @@ def _by_hand(name, s, q, c, p, fs):
         b = p[0] / c[1]                               # the gas-law spring K x / (1 - b x), less K x
         force = p[0] * x * x / max(1.0 - b * x, 0.1)
     elif name == "asymmetric_damping":
-        # the docstring's C_s [a |v| + (q_r v^2 in rebound, -q_c v^2 in compression) / 0.1 m/s]
+        # the docstring's C_s [a |v| + (q_r v^2 in rebound, -q_c v^2 in compression) / 0.1 m/s
+        #                     - b_r (1 + a) H(v in rebound) + b_c (1 - a) H(|v| in compression)]
         v_r, v_c = max(v, 0.0), min(v, 0.0)
-        force = c_s * (p[0] * abs(v) + (p[1] * v_r * v_r - p[2] * v_c * v_c) * (1.0 / 0.1))
+        def knee(u, h_0):                             # max(u - v_b, 0) smoothed over v_b / 4, less h_0
+            d, w = u - p[3], 0.25 * p[3]
+            return 0.5 * (d + math.sqrt(d * d + w * w)) - h_0
+        h_0 = knee(0.0, 0.0)
+        orifice = (max(p[1], 0.0) * v_r * v_r - max(p[2], 0.0) * v_c * v_c) * (1.0 / 0.1)
+        blowoff = max(-p[2], 0.0) * (1.0 - p[0]) * knee(-v_c, h_0) - max(-p[1], 0.0) * (1.0 + p[0]) * knee(v_r, h_0)
+        force = c_s * (p[0] * abs(v) + orifice + blowoff)
     elif name == "bushing_compliance":
         if p[0] > 1e300:
             return [dx, dv, dy, 0.0], acc, x, v
@@ -200,15 +207,18 @@ def _rk4_by_hand(name, n_states, base, fs_hz, c, p, fs, n_sub=4):
 # into its clamp (1 - b x held at 0.1 beyond x = 0.9 K_s1 / k_2 = 2.6 mm; travel reaches 4 mm), Dahl hysteresis
 # with LuGre's pre-sliding damping, and a hardening cushion driven into its clamp (1 + h u held at 1/4 beyond
 # u = -0.5 mm; the payload's u reaches -1.4 mm), Coulomb friction with its Stribeck peak, a damper progressive on
-# both sides (more in rebound) and a damped mount
+# both sides (more in rebound), a damper whose compression valve blows off (and rebound progressive)
+# and a damped mount
 _OTHER_BRANCHES = {"end_stop": (0.002, 8e4, 2.0, 1.5, 8.0), "asymmetric_stiffness": (6e6,),
                    "hysteresis": (30.0, 1.5e-3, 400.0), "payload_compliance": (0.6, 3.0, 0.1, 1500.0),
-                   "coulomb_friction": (15.0, 20.0, 0.01), "asymmetric_damping": (0.3, 1.5, 0.5),
+                   "coulomb_friction": (15.0, 20.0, 0.01), "asymmetric_damping": (0.3, 1.5, 0.5, 0.05),
+
                    "bushing_compliance": (40e3, 300.0)}
+_BLOWOFF = ("asymmetric_damping", (-0.2, 0.4, -0.6, 0.03))
 
 
 @pytest.mark.parametrize("name, params", [(n, None) for n in sorted(EFFECTS)]
-                         + [(n, p) for n, p in _OTHER_BRANCHES.items()])
+                         + [(n, p) for n, p in _OTHER_BRANCHES.items()] + [_BLOWOFF])
 def test_each_effect_alone_is_its_equations_bit_for_bit(name, params):
     """The composed kernel of one effect equals, bit for bit, a Python RK4 of that effect's equations
     written out by hand (the arithmetic order of the former one-effect kernels)."""

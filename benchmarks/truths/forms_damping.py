@@ -125,7 +125,10 @@ class CompressionBlowoffDamper(Form):
 
     Source: the bleed / blow-off valve characteristic of J. C. Dixon (2007), "The Shock Absorber
     Handbook", 2nd ed., Wiley (Ch. 5-6: blow-off valves, often fitted to the compression side only).
-    The asymmetry appears only in fast compression strokes. Off: r = 1."""
+    The asymmetry appears only in fast compression strokes. Off: r = 1.
+
+    Since 2026-12-24 tuner's asymmetric_damping has a blow-off valve per side, its knee smoothed over a
+    quarter of the knee speed: this form's sharp knee is what is left of the difference."""
 
     name, family, expected = "compression_blowoff_damper", "asymmetric_damping", "asymmetric_damping"
     also_acceptable = ()
