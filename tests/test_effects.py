@@ -151,8 +151,8 @@ def test_simple_effects_are_what_001_already_has(base_acc):
 def test_stiff_bushing_and_frame_tend_to_the_baseline(base_acc):
     lin = get_baseline("seat_linear").full(np.array([[20e3, 700.0]]))
     ref = simulate_effect(NONE, lin, None, base_acc, 200.0)["seat_acc"]
-    soft = simulate_effect(get_effect("bushing_compliance"), lin, np.array([[30e3, 0.0]]), base_acc, 200.0)["seat_acc"]
-    stiff = simulate_effect(get_effect("bushing_compliance"), lin, np.array([[900e3, 0.0]]), base_acc, 200.0)["seat_acc"]
+    soft = simulate_effect(get_effect("bushing_compliance"), lin, np.array([[30e3, 0.0, 0.0]]), base_acc, 200.0)["seat_acc"]
+    stiff = simulate_effect(get_effect("bushing_compliance"), lin, np.array([[900e3, 0.0, 0.0]]), base_acc, 200.0)["seat_acc"]
     err = lambda a: float(np.sqrt(np.mean((a - ref) ** 2) / np.mean(ref ** 2)))  # noqa: E731
     assert err(stiff) < 0.2 * err(soft)
     full = seat_defaults()

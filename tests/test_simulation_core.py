@@ -173,8 +173,9 @@ def _by_hand(name, s, q, c, p, fs):
     elif name == "bushing_compliance":
         if p[0] > 1e300:
             return [dx, dv, dy, 0.0], acc, x, v
-        rate = (c_s * v - p[0] * s[3]) / (c_s + p[1])
-        force = p[0] * s[3] + p[1] * rate - c_s * v
+        spring = p[0] * s[3] * (1.0 + p[2] * s[3] * s[3] * 1e6)      # K_m y (1 + h (y / 1 mm)^2)
+        rate = (c_s * v - spring) / (c_s + p[1])
+        force = spring + p[1] * rate - c_s * v
         extra = [rate]
     a = acc - force * inv_m
     return [dx, a - q, dy] + extra, a, x, v
@@ -208,12 +209,12 @@ def _rk4_by_hand(name, n_states, base, fs_hz, c, p, fs, n_sub=4):
 # with LuGre's pre-sliding damping, and a hardening cushion driven into its clamp (1 + h u held at 1/4 beyond
 # u = -0.5 mm; the payload's u reaches -1.4 mm), Coulomb friction with its Stribeck peak, a damper progressive on
 # both sides (more in rebound), a damper whose compression valve blows off (and rebound progressive)
-# and a damped mount
+# and a damped mount that hardens
 _OTHER_BRANCHES = {"end_stop": (0.002, 8e4, 2.0, 1.5, 8.0), "asymmetric_stiffness": (6e6,),
                    "hysteresis": (30.0, 1.5e-3, 400.0), "payload_compliance": (0.6, 3.0, 0.1, 1500.0),
                    "coulomb_friction": (15.0, 20.0, 0.01), "asymmetric_damping": (0.3, 1.5, 0.5, 0.05),
 
-                   "bushing_compliance": (40e3, 300.0)}
+                   "bushing_compliance": (40e3, 300.0, 10.0)}
 _BLOWOFF = ("asymmetric_damping", (-0.2, 0.4, -0.6, 0.03))
 
 

@@ -174,7 +174,11 @@ class ProgressiveMaxwellMount(_Mount):
     Trans. R. Soc. 157, 49-88) with the hardening static characteristic of elastomer bushings measured
     by J. Kadlowec, A. Wineman and G. Hulbert (2003), "Elastomer bushing response: experiments and
     finite element modeling", Acta Mechanica 163, 25-38. y_0 = 1.5 mm. Extra state y [m].
-    Off: k_m = inf (a rigid mount, F = C_s v)."""
+    Off: k_m = inf (a rigid mount, F = C_s v).
+
+    Since 2026-12-24 tuner's bushing_compliance has a hardening spring, linear plus cubic (h = (1 mm /
+    y_0)^2 here), which holds this form exactly: a case of it tests the search, no longer a form the
+    library lacks."""
 
     name = "progressive_maxwell_mount"
     units = {"k_mount_N_per_m": "N/m", "y0_m": "m"}

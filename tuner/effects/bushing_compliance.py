@@ -1,9 +1,10 @@
 """Bushing compliance (for baselines with a rigidly mounted damper): the viscous damper C_s acts
 through a rubber mounting bushing of stiffness K_m and damping c_m (a Kelvin-Voigt mount in series
-with the damper). With y_m the mount deflection, the damper carries C_s (v - dy_m/dt) and the mount
-K_m y_m + c_m dy_m/dt; they are equal, so
+with the damper) whose spring may harden. With y_m the mount deflection and its spring force
+F_k = K_m y_m (1 + h (y_m / 1 mm)^2), the damper carries C_s (v - dy_m/dt) and the mount
+F_k + c_m dy_m/dt; they are equal, so
 
-    dy_m/dt = (C_s v - K_m y_m) / (C_s + c_m),      F = K_m y_m + c_m dy_m/dt
+    dy_m/dt = (C_s v - F_k) / (C_s + c_m),      F = F_k + c_m dy_m/dt
 
 replacing the direct force C_s v. With c_m = 0 (this effect's first form) it is a Maxwell chain,
 F = K_m y_m, dy_m/dt = v - K_m y_m / C_s. Already in 001's seat (the damper chain's K_b). Shows as
@@ -13,8 +14,17 @@ K_m = inf (a rigid mount; the kernel branches on it).
 Why the mount's own damping: a filled rubber bushing dissipates (loss factors 0.1-0.3 are usual), so
 above the corner some force is left, which a pure spring mount cannot carry; on the independent
 benchmark's development seeds a frame mode then explained such a mount better than this effect did.
-c_m is a ``shape`` parameter: half of the scan keeps the spring mount (c_m = 0), and
-``simplest_form`` puts it back where the train records cannot tell.
+
+Why the hardening (2026-12-24): elastomer bushings stiffen as they are deflected; their static
+characteristic is fitted with an odd polynomial, linear plus cubic (J. Kadlowec, A. Wineman and
+G. Hulbert, 2003, Acta Mechanica 163, 25-38). h is how much stiffer (secant) the spring is at 1 mm.
+On the independent benchmark's development seeds a stiffening mount alone was named
+bushing_compliance + hysteresis (+ asymmetric_damping), the linear mount removing 67 % of its
+excess (every seed of three). That benchmark's progressive_maxwell_mount is this polynomial: since
+this form, a case of it tests the search, not a form the library lacks.
+
+c_m and h are ``shape`` parameters: half of the scan keeps the linear spring mount (c_m = h = 0),
+and ``simplest_form`` puts them back where the train records cannot tell.
 """
 from __future__ import annotations
 
@@ -31,22 +41,38 @@ PARAMETERS = (
                     log=True, truth=(60e3, 25e3)),
     EffectParameter("c_mount_N_s_per_m", "N s/m", 0.0, 0.0, 1500.0, 0.0,
                     "damping of the damper mount (0: a spring mount)", truth=(0.0, 0.0), shape=True),
+    EffectParameter("mount_hardening", "-", 0.0, 0.0, 10.0, 0.0,
+                    "how much stiffer (secant) the mount spring is at 1 mm deflection (0: linear)",
+                    truth=(0.0, 0.0), shape=True),       # tuner.datasets.blind's mounts stay linear
 )
+INV_MM2 = 1e6               # 1 / (1 mm)^2 [1/m^2]
+V_MAX_M_S = 0.5             # relative speed assumed for the stability estimate: the mount carries C_s v
 
 
 @nb.njit(inline="always")
-def hook(x, v, y, y_m, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, k_mount, c_mount):
+def hook(x, v, y, y_m, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, k_mount, c_mount, hardening):
     if k_mount > 1e300:                             # rigid mount: the baseline exactly
         return 0.0, 0.0
-    rate = (c_s * v - k_mount * y_m) / (c_s + c_mount)
-    force = k_mount * y_m + c_mount * rate
+    spring = k_mount * y_m * (1.0 + hardening * y_m * y_m * INV_MM2)
+    rate = (c_s * v - spring) / (c_s + c_mount)
+    force = spring + c_mount * rate
     # the mount force replaces the direct C_s v, which the baseline already applied
     return force - c_s * v, rate
 
 
 def fastest_rate(coef, eff, fscale):
+    """The mount's relaxation rate dF_k/dy / (C_s + c_m) at the deflection where its spring carries
+    the damper's force at V_MAX_M_S (hardening makes it faster there than at rest), plus the seat mode
+    on the mount."""
     k = np.where(np.isfinite(eff[:, 0]), eff[:, 0], 0.0)
-    return k / np.maximum(coef[:, 4] + np.maximum(eff[:, 1], 0.0), 1e-12) + np.sqrt(np.abs(coef[:, 1] + k) * coef[:, 0])
+    h = np.maximum(eff[:, 2], 0.0) * INV_MM2
+    f = coef[:, 4] * V_MAX_M_S
+    with np.errstate(divide="ignore", invalid="ignore"):
+        y = np.nan_to_num(f / k, nan=0.0, posinf=0.0)           # the linear deflection, above the root
+        for _ in range(40):         # Newton from above on the convex k y (1 + h y^2) - f
+            y = y - (k * y * (1.0 + h * y * y) - f) / np.maximum(k * (1.0 + 3.0 * h * y * y), 1e-300)
+    tangent = k * (1.0 + 3.0 * h * y * y)
+    return tangent / np.maximum(coef[:, 4] + np.maximum(eff[:, 1], 0.0), 1e-12) + np.sqrt(np.abs(coef[:, 1] + tangent) * coef[:, 0])
 
 
 EFFECT = Effect(NAME, "damper mounted through a compliant bushing", PARAMETERS, ("mount_defl_m",), "force", hook, __name__,
