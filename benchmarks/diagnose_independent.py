@@ -99,7 +99,30 @@ sees its third candidate (payload_compliance: 14 floors, -0.015 of them its own)
 stay at 6/10: the spurious third rungs of 9207 and 9208 gain more than a floor of their own. The
 timing case took 20.3 s (first use 117 s; 21.6 and 123 s in the run before the stop reason's
 rewording, which moved no number), the run 6.3 min. Of the 30 named sets 19 leave more than
-2x the noise floor; the named sets that are not exact are all among them but 9210's (1.8x).
+2x the noise floor; the named sets that are not exact are all among them but 9210's (1.8x). Then
+(2026-12-24, developed on seeds 1-3, then run here) two forms grew where the development seeds showed
+the library wrote a damper or a mount otherwise: asymmetric damping a blow-off valve per side (one
+signed valve: an orifice or a blow-off whose knee is smoothed over a quarter of its speed; the coil +
+compression blow-off case had been end_stop + asymmetric_damping + hysteresis on both development
+seeds, hysteresis standing in for the knee), and the damper's mount a hardening spring, linear plus
+cubic (a stiffening mount alone had been bushing_compliance + hysteresis on three development seeds).
+The second holds this benchmark's progressive_maxwell_mount exactly, so 9208's mount no longer tests
+a form the library lacks. This run is on another host of the same name (AMD EPYC, with AVX-512):
+its last bits differ, the truths' baseline gaps by about 1e-5 relative, and 9204 named
+end_stop + digressive_damping ~ hysteresis + hysteresis here with the code of the run before (7edb79e)
+as well as with the two forms (there its third rung had stopped on the resampling spread): a verdict whose rung sits at a
+threshold can flip with the machine. Run here: compound sets named exactly went from 6/10 to 7/10
+(9208: coulomb_friction + bushing_compliance, what is left within 2x the noise floor); 9207 went from
+wrong to acceptable (end_stop + asymmetric_damping, 99.6 % of the excess); every compound verdict is
+now exact or acceptable. The three that are not exact name a neighbouring library effect for a whole
+truth element: the variable-pitch coil as end_stop and the polytropic air spring as
+asymmetric_stiffness (the two forms labelled cubic_stiffness; their docstrings say "not cubic" and
+"asymmetric"), and 9204's LuGre friction on the 001 seat as hysteresis (the library's Dahl law with
+LuGre's pre-sliding damping; stiction is expected). The LuGre single 9108 stays wrong (hysteresis +
+bushing_compliance + gain_error now, the last two each ambiguous with coulomb_friction): LuGre's 60 um bristles are beyond the kernel's 1.25 ms step
+(hysteresis strokes down to 0.3 mm are the most it carries; with a 10x shorter step and 40 um
+strokes, development seeds 1-2 of the LuGre single left 24 and 43 noise floors to hysteresis instead
+of 87 and 237). The timing case took 13.1 s (first use 64 s), the run 3.6 min: the host is faster.
 
     python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (7-15 minutes on 2 cores)
 """
