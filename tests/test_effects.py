@@ -294,3 +294,21 @@ def test_blow_off_valve_is_the_piecewise_knee_it_smooths():
     for a_, s in ((0.9, -0.9), (-0.9, -0.9), (0.0, -0.9)):
         f = np.array([damper(x, a_, s, s) for x in v])
         assert np.all(np.diff(f) > 0.0)
+
+
+def test_hardening_mount_stability_estimate_is_taken_where_the_spring_carries_the_damper():
+    """bushing_compliance's rate estimate: the hardening spring's tangent at the deflection where its
+    force equals the damper's C_s x 0.5 m/s (a root found here by bracketing, not by the module's
+    Newton iteration), over C_s + c_m, plus the seat mode on that tangent."""
+    from scipy.optimize import brentq
+
+    from tuner.effects.bushing_compliance import fastest_rate
+
+    coef = coefficients(get_baseline("seat_linear").full(np.array([[20e3, 700.0]])))
+    c_s, k_s1, inv_m = coef[0, 4], coef[0, 1], coef[0, 0]
+    for k, c_m, h in ((40e3, 0.0, 0.0), (40e3, 150.0, 2.0), (200e3, 0.0, 10.0)):
+        y = brentq(lambda y: k * y * (1.0 + h * y * y * 1e6) - c_s * 0.5, 0.0, 1.0, xtol=1e-15)
+        tangent = k * (1.0 + 3.0 * h * y * y * 1e6)
+        expected = tangent / (c_s + c_m) + math.sqrt(abs(k_s1 + tangent) * inv_m)
+        assert fastest_rate(coef, np.array([[k, c_m, h]]), 1.0)[0] == pytest.approx(expected, rel=1e-9)
+    assert fastest_rate(coef, np.array([[math.inf, 0.0, 5.0]]), 1.0)[0] == pytest.approx(math.sqrt(k_s1 * inv_m))

@@ -67,10 +67,12 @@ def fastest_rate(coef, eff, fscale):
     k = np.where(np.isfinite(eff[:, 0]), eff[:, 0], 0.0)
     h = np.maximum(eff[:, 2], 0.0) * INV_MM2
     f = coef[:, 4] * V_MAX_M_S
-    with np.errstate(divide="ignore", invalid="ignore"):
-        y = np.nan_to_num(f / k, nan=0.0, posinf=0.0)           # the linear deflection, above the root
-        for _ in range(40):         # Newton from above on the convex k y (1 + h y^2) - f
-            y = y - (k * y * (1.0 + h * y * y) - f) / np.maximum(k * (1.0 + 3.0 * h * y * y), 1e-300)
+    rigid = k <= 0.0                # k = inf, the rigid mount: no mount state to relax
+    k_safe = np.where(rigid, 1.0, k)
+    y = np.where(rigid, 0.0, f / k_safe)                        # the linear deflection, above the root
+    for _ in range(40):             # Newton from above on the convex k y (1 + h y^2) - f
+        y = y - (k_safe * y * (1.0 + h * y * y) - f) / (k_safe * (1.0 + 3.0 * h * y * y))
+    y = np.where(rigid, 0.0, y)
     tangent = k * (1.0 + 3.0 * h * y * y)
     return tangent / np.maximum(coef[:, 4] + np.maximum(eff[:, 1], 0.0), 1e-12) + np.sqrt(np.abs(coef[:, 1] + tangent) * coef[:, 0])
 
