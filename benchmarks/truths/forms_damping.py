@@ -99,8 +99,8 @@ class ReboundOrificeDamper(Form):
     speed (tuner's asymmetric damping was a constant slope ratio). Off: a = 0.
 
     Since 2026-12-21 tuner's asymmetric_damping has a quadratic force on each side, which holds this
-    form exactly (quadratic_compression = 0): a case of it tests the search, no longer a form the
-    library lacks."""
+    form exactly (with no compression valve; ``valve_compression`` = 0 since 2026-12-24): a case of it
+    tests the search, no longer a form the library lacks."""
 
     name, family, expected = "rebound_orifice_damper", "asymmetric_damping", "asymmetric_damping"
     also_acceptable = ()
