@@ -312,3 +312,20 @@ def test_hardening_mount_stability_estimate_is_taken_where_the_spring_carries_th
         expected = tangent / (c_s + c_m) + math.sqrt(abs(k_s1 + tangent) * inv_m)
         assert fastest_rate(coef, np.array([[k, c_m, h]]), 1.0)[0] == pytest.approx(expected, rel=1e-9)
     assert fastest_rate(coef, np.array([[math.inf, 0.0, 5.0]]), 1.0)[0] == pytest.approx(math.sqrt(k_s1 * inv_m))
+
+
+def test_readings_put_signed_and_shared_parameters_in_words():
+    """A blow-off valve is a negative valve value and a hardening a share: the summary says what they
+    mean (``Effect.reading``), with numbers worked out here by hand."""
+    from tuner.analysis.diagnosis.phrases import _readings
+
+    damper = {"asymmetry": 0.2, "valve_rebound": 0.8, "valve_compression": -0.52, "v_knee_m_s": 0.05}
+    text = get_effect("asymmetric_damping").reading(damper)
+    assert text == ("rebound damping 1.5x the compression damping; the rebound valve an orifice (+80 % of C_s x "
+                    "0.1 m/s at 0.1 m/s, quadratic); the compression valve blows off above 0.05 m/s (its slope "
+                    "52 % lower beyond)")
+    mount = {"K_mount_N_per_m": 66.7e3, "c_mount_N_s_per_m": 0.0, "mount_hardening": 1.3}
+    assert get_effect("bushing_compliance").reading(mount) == "a mount of 66.7 kN/m, 2.3x as stiff (secant) at 1 mm"
+    params = {n: {"value": v, "unit": "-"} for n, v in (damper | mount | {"F_hyst_N": 10.0}).items()}
+    ladder = [{"effect": "hysteresis"}, {"effect": "bushing_compliance"}, {"effect": "gain_error"}]
+    assert _readings(ladder, params) == "bushing_compliance: a mount of 66.7 kN/m, 2.3x as stiff (secant) at 1 mm"

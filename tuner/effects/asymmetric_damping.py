@@ -81,6 +81,22 @@ def fastest_rate(coef, eff, fscale):
     return coef[:, 4] * (np.abs(eff[:, 0]) + 2.0 * q * V_MAX_M_S * INV_V_REF) * coef[:, 0]
 
 
+def reading(values: dict) -> str:
+    """e.g. "rebound damping 1.5x the compression damping; the compression valve blows off above
+    0.05 m/s (its slope 52 % lower beyond)"."""
+    a = values["asymmetry"]
+    text = f"rebound damping {(1 + a) / (1 - a):.2g}x the compression damping" if a != 0 else \
+        "rebound and compression damping equal"
+    for side, s in (("rebound", values["valve_rebound"]), ("compression", values["valve_compression"])):
+        if s > 0:
+            text += f"; the {side} valve an orifice (+{s * 100:.0f} % of C_s x 0.1 m/s at 0.1 m/s, quadratic)"
+        elif s < 0:
+            text += (f"; the {side} valve blows off above {values['v_knee_m_s']:.2g} m/s (its slope "
+                     f"{-s * 100:.0f} % lower beyond)")
+    return text
+
+
 EFFECT = Effect(NAME, "different damping in rebound and compression", PARAMETERS, (), "force", hook, __name__,
-                fastest_rate, redundant_in={"seat": "C_1, C_2", "air_seat": "the damper table's two sides"},
+                fastest_rate, reading=reading,
+                redundant_in={"seat": "C_1, C_2", "air_seat": "the damper table's two sides"},
                 requires=("C_s",), regime_hint="the sign of the relative velocity")

@@ -113,7 +113,9 @@ class Effect(HasParameters):
     ``fastest_rate(coef, eff, fscale)`` -> (N,) an upper estimate [1/s] of the fastest
     eigen-rate the effect adds (for the RK4 stability check); ``redundant_in`` maps baseline names
     to the baseline parameter that already contains the effect (it is then not a candidate);
-    ``requires`` lists baseline features the effect acts on (e.g. "damper_chain")."""
+    ``requires`` lists baseline features the effect acts on (e.g. "damper_chain"); ``reading``
+    (optional), ``reading(values: dict name -> float) -> str``: the fitted values in an engineer's
+    words, for an effect whose parameters do not read as they stand (a signed valve, a share)."""
 
     name: str
     description: str
@@ -126,6 +128,7 @@ class Effect(HasParameters):
     redundant_in: dict = field(default_factory=dict)
     requires: tuple = ()
     regime_hint: str = ""           # where in the data the effect shows, for reports
+    reading: Callable | None = None
 
     def __post_init__(self):
         if self.stage not in STAGES:

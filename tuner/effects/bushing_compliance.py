@@ -77,5 +77,16 @@ def fastest_rate(coef, eff, fscale):
     return tangent / np.maximum(coef[:, 4] + np.maximum(eff[:, 1], 0.0), 1e-12) + np.sqrt(np.abs(coef[:, 1] + tangent) * coef[:, 0])
 
 
+def reading(values: dict) -> str:
+    """e.g. "a mount of 66.7 kN/m, 2.3x as stiff (secant) at 1 mm"."""
+    text = f"a mount of {values['K_mount_N_per_m'] / 1e3:.3g} kN/m"
+    if values["mount_hardening"] > 0:
+        text += f", {1 + values['mount_hardening']:.2g}x as stiff (secant) at 1 mm"
+    if values["c_mount_N_s_per_m"] > 0:
+        text += f", its own damping {values['c_mount_N_s_per_m']:.3g} N s/m"
+    return text
+
+
 EFFECT = Effect(NAME, "damper mounted through a compliant bushing", PARAMETERS, ("mount_defl_m",), "force", hook, __name__,
-                fastest_rate, redundant_in={"seat": "K_b"}, requires=("C_s",), regime_hint="above the mount corner frequency")
+                fastest_rate, reading=reading, redundant_in={"seat": "K_b"}, requires=("C_s",),
+                regime_hint="above the mount corner frequency")

@@ -191,6 +191,18 @@ def _params_text(params: dict) -> str:
     return ", ".join(f"{n} {fmt_value(v['value'])} {v['unit']}" for n, v in params.items())
 
 
+def _readings(ladder, params: dict) -> str:
+    """The fitted values in words, for the rungs whose effect has a ``reading`` (``Effect.reading``)."""
+    from tuner.effects import EFFECTS
+    out = []
+    for r in ladder:
+        effect = EFFECTS.get(r["effect"])
+        if effect is None or effect.reading is None or not all(p.name in params for p in effect.parameters):
+            continue
+        out.append(f"{r['effect']}: {effect.reading({p.name: params[p.name]['value'] for p in effect.parameters})}")
+    return "; ".join(out)
+
+
 def ladder_sentence(ladder, base_gap, floor_gap, final, stop, opt: DiagnosisOptions) -> str:
     """The set that explains the gap, rung by rung (gap after each, parameters), its ambiguities and
     why the ladder stopped."""
@@ -204,6 +216,9 @@ def ladder_sentence(ladder, base_gap, floor_gap, final, stop, opt: DiagnosisOpti
                           for r in ladder)
         text += f". Ladder: {steps}"
     text += f". Fitted: {_params_text(final.params)}."
+    readings = _readings(ladder, final.params)
+    if readings:
+        text += f" In words: {readings}."
     left = last["gap_after"] / floor_gap if floor_gap > 0 else math.inf
     if left > opt.none_ratio:
         text += (f" What is left, {left:.1f}x the noise floor, is more than noise (the verdict says none at "
