@@ -135,7 +135,7 @@ def test_coulomb_friction_with_stiction_is_phrased_as_one_friction_law():
     from tuner.analysis.diagnosis.phrases import ladder_sentence
     rung = dict(gap_after=0.01, cumulative_shrink_pct=90.0, excess_shrink_pct=95.0, share_of_left_pct=90.0,
                 ambiguous_with=[])
-    final = SimpleNamespace(params={"F_coulomb_N": {"value": 20.0, "unit": "N"}})
+    final = SimpleNamespace(params={"F_coulomb_N": {"value": 20.0, "unit": "N"}}, baseline_params={})
     both = [dict(rung, effect="coulomb_friction"), dict(rung, effect="stiction")]
     text = ladder_sentence(both, 0.1, 0.001, final, "stop", DiagnosisOptions())
     assert "coulomb_friction and stiction are one element here: a Stribeck friction" in text
@@ -147,7 +147,7 @@ def test_a_set_that_leaves_more_than_noise_says_so():
     from types import SimpleNamespace
 
     from tuner.analysis.diagnosis.phrases import ladder_sentence
-    final = SimpleNamespace(params={"F_coulomb_N": {"value": 20.0, "unit": "N"}})
+    final = SimpleNamespace(params={"F_coulomb_N": {"value": 20.0, "unit": "N"}}, baseline_params={})
     rung = dict(effect="coulomb_friction", cumulative_shrink_pct=90.0, excess_shrink_pct=95.0, share_of_left_pct=90.0,
                 ambiguous_with=[])
     # gap 0.01 over a floor of 0.001: 10x, above none_ratio (2x): not explained to the noise

@@ -320,12 +320,19 @@ def test_readings_put_signed_and_shared_parameters_in_words():
     from tuner.analysis.diagnosis.phrases import _readings
 
     damper = {"asymmetry": 0.2, "valve_rebound": 0.8, "valve_compression": -0.52, "v_knee_m_s": 0.05}
-    text = get_effect("asymmetric_damping").reading(damper)
+    text = get_effect("asymmetric_damping").reading(damper, {})
     assert text == ("rebound damping 1.5x the compression damping; the rebound valve an orifice (+80 % of C_s x "
                     "0.1 m/s at 0.1 m/s, quadratic); the compression valve blows off above 0.05 m/s (its slope "
                     "52 % lower beyond)")
     mount = {"K_mount_N_per_m": 66.7e3, "c_mount_N_s_per_m": 0.0, "mount_hardening": 1.3}
-    assert get_effect("bushing_compliance").reading(mount) == "a mount of 66.7 kN/m, 2.3x as stiff (secant) at 1 mm"
+    assert get_effect("bushing_compliance").reading(mount, {}) == "a mount of 66.7 kN/m, 2.3x as stiff (secant) at 1 mm"
     params = {n: {"value": v, "unit": "-"} for n, v in (damper | mount | {"F_hyst_N": 10.0}).items()}
     ladder = [{"effect": "hysteresis"}, {"effect": "bushing_compliance"}, {"effect": "gain_error"}]
-    assert _readings(ladder, params) == "bushing_compliance: a mount of 66.7 kN/m, 2.3x as stiff (secant) at 1 mm"
+    assert _readings(ladder, params, {}) == "bushing_compliance: a mount of 66.7 kN/m, 2.3x as stiff (secant) at 1 mm"
+    stop = {"gap_m": 0.0035, "k_stop_N_per_m": 6.3e3, "rebound_gap_ratio": 1.0, "progression": 9.2,
+            "damping_s_per_m": 0.0}
+    soft = get_effect("end_stop").reading(stop, {"K_s1": 18e3})
+    assert soft.startswith("a compression stop 3.5 mm from static, a rebound stop at the same clearance; 0.35x the "
+                           "main spring K_s1 at 5 mm penetration (softer than the spring it backs: as likely a progressive")
+    hard = get_effect("end_stop").reading(stop | {"k_stop_N_per_m": 90e3, "rebound_gap_ratio": 4.0}, {"K_s1": 18e3})
+    assert hard == "a compression stop 3.5 mm from static, a rebound stop 14 mm from static; 5x the main spring K_s1 at 5 mm penetration"

@@ -81,7 +81,7 @@ def fastest_rate(coef, eff, fscale):
     return coef[:, 4] * (np.abs(eff[:, 0]) + 2.0 * q * V_MAX_M_S * INV_V_REF) * coef[:, 0]
 
 
-def reading(values: dict) -> str:
+def reading(values: dict, baseline: dict) -> str:
     """e.g. "rebound damping 1.5x the compression damping; the compression valve blows off above
     0.05 m/s (its slope 52 % lower beyond)"."""
     a = values["asymmetry"]

@@ -114,8 +114,9 @@ class Effect(HasParameters):
     eigen-rate the effect adds (for the RK4 stability check); ``redundant_in`` maps baseline names
     to the baseline parameter that already contains the effect (it is then not a candidate);
     ``requires`` lists baseline features the effect acts on (e.g. "damper_chain"); ``reading``
-    (optional), ``reading(values: dict name -> float) -> str``: the fitted values in an engineer's
-    words, for an effect whose parameters do not read as they stand (a signed valve, a share)."""
+    (optional), ``reading(values, baseline) -> str`` (each a dict name -> float: the effect's fitted values and
+    the baseline's refitted with it): the fitted values in an engineer's words, for an effect whose
+    parameters do not read as they stand (a signed valve, a share, a stiffness to compare)."""
 
     name: str
     description: str

@@ -77,7 +77,7 @@ def fastest_rate(coef, eff, fscale):
     return tangent / np.maximum(coef[:, 4] + np.maximum(eff[:, 1], 0.0), 1e-12) + np.sqrt(np.abs(coef[:, 1] + tangent) * coef[:, 0])
 
 
-def reading(values: dict) -> str:
+def reading(values: dict, baseline: dict) -> str:
     """e.g. "a mount of 66.7 kN/m, 2.3x as stiff (secant) at 1 mm"."""
     text = f"a mount of {values['K_mount_N_per_m'] / 1e3:.3g} kN/m"
     if values["mount_hardening"] > 0:

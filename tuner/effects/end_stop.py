@@ -86,5 +86,25 @@ def fastest_rate(coef, eff, fscale):
     return np.sqrt(np.abs(k_s1 + k_b + rate) * inv_m) + (c_s + alpha * f) * inv_m
 
 
+def reading(values: dict, baseline: dict) -> str:
+    """Where the stops sit and how stiff they are against the main spring, e.g. "a compression stop
+    3.5 mm from static, a rebound stop at the same clearance; 0.35x the main spring K_s1 at 5 mm
+    penetration (...)". Why the comparison: a bump stop is many times stiffer than the spring it
+    backs; a "stop" fitted softer than the spring, close to static, is as well a progressive main
+    spring (a variable-pitch coil's closing coils, an air spring's rising rate) as a contact."""
+    gap, r = values["gap_m"], values["rebound_gap_ratio"]
+    text = f"a compression stop {gap * 1e3:.2g} mm from static, "
+    text += ("a rebound stop at the same clearance" if abs(r - 1.0) < 0.05 else
+             f"a rebound stop {gap * r * 1e3:.2g} mm from static")
+    k_s1 = baseline.get("K_s1")
+    if k_s1:
+        share = values["k_stop_N_per_m"] / k_s1
+        text += f"; {share:.2g}x the main spring K_s1 at 5 mm penetration"
+        if share < 1.0:
+            text += (" (softer than the spring it backs: as likely a progressive main spring, cubic_stiffness's "
+                     "kind of effect, as a contact)")
+    return text
+
+
 EFFECT = Effect(NAME, "bump stops beyond a clearance", PARAMETERS, (), "force", hook, __name__, fastest_rate,
-                regime_hint="large travel (beyond the clearance)")
+                regime_hint="large travel (beyond the clearance)", reading=reading)

@@ -191,7 +191,7 @@ def _params_text(params: dict) -> str:
     return ", ".join(f"{n} {fmt_value(v['value'])} {v['unit']}" for n, v in params.items())
 
 
-def _readings(ladder, params: dict) -> str:
+def _readings(ladder, params: dict, baseline_params: dict) -> str:
     """The fitted values in words, for the rungs whose effect has a ``reading`` (``Effect.reading``)."""
     from tuner.effects import EFFECTS
     out = []
@@ -199,7 +199,9 @@ def _readings(ladder, params: dict) -> str:
         effect = EFFECTS.get(r["effect"])
         if effect is None or effect.reading is None or not all(p.name in params for p in effect.parameters):
             continue
-        out.append(f"{r['effect']}: {effect.reading({p.name: params[p.name]['value'] for p in effect.parameters})}")
+        values = {p.name: params[p.name]["value"] for p in effect.parameters}
+        baseline = {n: v["value"] for n, v in baseline_params.items()}
+        out.append(f"{r['effect']}: {effect.reading(values, baseline)}")
     return "; ".join(out)
 
 
@@ -216,7 +218,7 @@ def ladder_sentence(ladder, base_gap, floor_gap, final, stop, opt: DiagnosisOpti
                           for r in ladder)
         text += f". Ladder: {steps}"
     text += f". Fitted: {_params_text(final.params)}."
-    readings = _readings(ladder, final.params)
+    readings = _readings(ladder, final.params, final.baseline_params)
     if readings:
         text += f" In words: {readings}."
     left = last["gap_after"] / floor_gap if floor_gap > 0 else math.inf
