@@ -122,7 +122,10 @@ LuGre's pre-sliding damping; stiction is expected). The LuGre single 9108 stays 
 bushing_compliance + gain_error now, the last two each ambiguous with coulomb_friction): LuGre's 60 um bristles are beyond the kernel's 1.25 ms step
 (hysteresis strokes down to 0.3 mm are the most it carries; with a 10x shorter step and 40 um
 strokes, development seeds 1-2 of the LuGre single left 24 and 43 noise floors to hysteresis instead
-of 87 and 237). The timing case took 13.1 s (first use 64 s), the run 3.6 min: the host is faster.
+of 87 and 237). The timing case took 13.1 s (first use 64 s), the run 3.6 min: the host is faster. Rerun after
+the summaries gained readings of the fitted values (``Effect.reading``; no number moves): every
+verdict and shrink the same, the timing case 13.1 s (first use 65 s), the run 8.8 min (the effect
+modules' sources changed, so every kernel was compiled afresh).
 
     python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (7-15 minutes on 2 cores)
 """
