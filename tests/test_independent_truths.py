@@ -294,24 +294,3 @@ def test_benchmark_entries_build():
     # one single per library effect; asymmetric_stiffness came after this list (the rig's geometry case
     # and the air spring's acceptable names cover it)
     assert singles == set(EFFECT_NAMES) - {"asymmetric_stiffness"}
-
-
-def test_a_candidate_fit_also_starts_from_the_nominal_baseline():
-    """Recovery of a known backlash (an independent truth, the Hertz clearance chain of 0.69 mm) where
-    the baseline fitted without it has bent its chain stiffness and friction to stand in for it: from
-    that point alone the free-play fit ended at its smallest gap, worse on train than no free play
-    (0.00628 against 0.00625, development seed 1); the added start from the nominal baseline finds it."""
-    from tuner.analysis.diagnosis.candidates import fit_candidate
-    from tuner.analysis.diagnosis.options import DiagnosisOptions
-    from tuner.effects import NONE, get_baseline, get_effect
-    from tuner.effects.problem import EffectProblem, fit
-
-    case = make_independent_case([("hertz_clearance_chain", 0.6)], baseline="seat", seed=1, name="backlash")
-    opt, base = DiagnosisOptions(), get_baseline("seat")
-    problem = EffectProblem(base, NONE, tuple(case.train), opt.skip_s)
-    ga_seed = int(np.random.SeedSequence(2026, spawn_key=(1,)).generate_state(1)[0])
-    baseline_fit = fit(problem, seed=ga_seed, ga=opt.ga, starts=[problem.x0])
-    raw = fit_candidate(base, get_effect("free_play"), list(case.train), list(case.holdout), baseline_fit, 3, 2026, opt)
-    half_gap = raw["fit"].effect["half_gap_m"]
-    assert raw["fit"].f < 0.2 * baseline_fit.f
-    assert half_gap == pytest.approx(case.to_dict()["truth"]["forms"]["hertz_clearance_chain"]["clearance_m"], rel=0.3)

@@ -21,16 +21,9 @@ def fit_candidate(base, effect, train, holdout, baseline_fit, seed_key, seed, op
     the effect's; for a ladder rung, the newly added member's) plus its defaults, with the other
     parameters at ``baseline_fit``'s point (half of the points with the effect's ``shape`` parameters
     at their defaults), then polishes of all parameters from the best ``opt.n_starts`` scan points,
-    then ``simplest_form``. A one-candidate fit (``added`` None) also polishes from the best point of
-    the same scan with the baseline at its nominal point (``problem.x0``): the baseline fitted without
-    the effect has bent its own parameters to stand in for it, and from there the effect can only make
-    things worse. Measured on a development seed of the independent benchmark's Hertz clearance
-    single: the baseline had taken the backlash into a softer chain and less friction, free play fitted
-    from it ended at its smallest gap, worse on train than no free play, and the verdict named stiction;
-    from the nominal point it found the clearance (0.8 mm, truth 0.69) and 96 % less train gap. Rungs
-    keep the rung below as their only start (its members are fitted with the effect's help).
-    The scan's random points come from ``SeedSequence(seed, spawn_key=spawn_key or (7, seed_key))``,
-    so a candidate's answer does not depend on which worker fits it."""
+    then ``simplest_form``. The scan's random points come from ``SeedSequence(seed,
+    spawn_key=spawn_key or (7, seed_key))``, so a candidate's answer does not depend on which worker
+    fits it."""
     # a worker process of a dask or joblib backend fits with one BLAS thread too, as run_diagnosis's
     # threads do (the same digits whichever backend fits it); kept, not restored: OpenBLAS's limit is
     # process-wide and the worker's other threads may be fitting
@@ -46,14 +39,9 @@ def fit_candidate(base, effect, train, holdout, baseline_fit, seed_key, seed, op
     if shape.any():             # the second half of the scan searches the simpler form (EffectParameter.shape)
         scan[1 + opt.n_scan // 2:, shape] = problem.x0[nb:][shape]
     X = np.hstack([np.repeat(baseline_fit.x[None, :], len(scan), axis=0), scan])
-    if added is None:           # the same scan with the baseline at its nominal point (see the docstring)
-        X = np.vstack([X, np.hstack([np.repeat(problem.x0[None, :nb], len(scan), axis=0), scan])])
     ev = problem.evaluate(X)
     n_starts = opt.n_starts if added is None else opt.rung_starts
-    m = len(scan)
-    order = [i for i in np.argsort(ev.F[:m], kind="stable") if np.isfinite(ev.F[i])][:n_starts]
-    if added is None:
-        order += [m + i for i in np.argsort(ev.F[m:], kind="stable") if np.isfinite(ev.F[m + i])][:1]
+    order = [i for i in np.argsort(ev.F, kind="stable") if np.isfinite(ev.F[i])][:n_starts]
     best = fit(problem, seed=seed, starts=[X[i] for i in order] or [X[0]], tol=opt.fit_tol)
     best = simplest_form(problem, best, opt.fit_tol)
     sims = problem.with_records(tuple(holdout)).simulate(best.x[None, :])
