@@ -125,7 +125,16 @@ strokes, development seeds 1-2 of the LuGre single left 24 and 43 noise floors t
 of 87 and 237). The timing case took 13.1 s (first use 64 s), the run 3.6 min: the host is faster. Rerun after
 the summaries gained readings of the fitted values (``Effect.reading``; no number moves): every
 verdict and shrink the same, the timing case 13.1 s (first use 65 s), the run 8.8 min (the effect
-modules' sources changed, so every kernel was compiled afresh).
+modules' sources changed, so every kernel was compiled afresh). These are the published results.
+Then (2026-12-24, developed on seeds 1-2, then run here, then reverted) a one-candidate fit also
+polished from its scan's best point with the baseline at its nominal point (on a development seed
+of the Hertz clearance single the baseline had bent its chain and friction to stand in for the
+backlash, and free play fitted from there ended worse than none): on the 68 development cases 2
+verdicts better, none worse. Run here it named 5/10 compound sets exactly (9203 gained a hysteresis
+rung; 9204 and 9205 lost their third rungs, 9205 to unexplained; 9506 lost its second), much of it
+through the noise floor, which takes the seat noise density as the least over the baseline's and
+every candidate's residual and so moved with the other fits (by 2.1x on 9205). With both runs
+together the evidence was against it, and it was reverted: a decision taken on these seeds.
 
     python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (7-15 minutes on 2 cores)
 """
