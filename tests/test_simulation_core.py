@@ -213,7 +213,6 @@ def _rk4_by_hand(name, n_states, base, fs_hz, c, p, fs, n_sub=4):
 _OTHER_BRANCHES = {"end_stop": (0.002, 8e4, 2.0, 1.5, 8.0), "asymmetric_stiffness": (6e6,),
                    "hysteresis": (30.0, 1.5e-3, 400.0), "payload_compliance": (0.6, 3.0, 0.1, 1500.0),
                    "coulomb_friction": (15.0, 20.0, 0.01), "asymmetric_damping": (0.3, 1.5, 0.5, 0.05),
-
                    "bushing_compliance": (40e3, 300.0, 10.0)}
 _BLOWOFF = ("asymmetric_damping", (-0.2, 0.4, -0.6, 0.03))
 

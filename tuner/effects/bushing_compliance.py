@@ -67,12 +67,10 @@ def fastest_rate(coef, eff, fscale):
     k = np.where(np.isfinite(eff[:, 0]), eff[:, 0], 0.0)
     h = np.maximum(eff[:, 2], 0.0) * INV_MM2
     f = coef[:, 4] * V_MAX_M_S
-    rigid = k <= 0.0                # k = inf, the rigid mount: no mount state to relax
-    k_safe = np.where(rigid, 1.0, k)
-    y = np.where(rigid, 0.0, f / k_safe)                        # the linear deflection, above the root
-    for _ in range(40):             # Newton from above on the convex k y (1 + h y^2) - f
+    k_safe = np.where(k > 0.0, k, 1.0)      # k = 0 (the rigid mount): its y is moot, the tangent is 0
+    y = f / k_safe                          # the linear deflection, above the root
+    for _ in range(40):                     # Newton from above on the convex k y (1 + h y^2) - f
         y = y - (k_safe * y * (1.0 + h * y * y) - f) / (k_safe * (1.0 + 3.0 * h * y * y))
-    y = np.where(rigid, 0.0, y)
     tangent = k * (1.0 + 3.0 * h * y * y)
     return tangent / np.maximum(coef[:, 4] + np.maximum(eff[:, 1], 0.0), 1e-12) + np.sqrt(np.abs(coef[:, 1] + tangent) * coef[:, 0])
 

@@ -194,13 +194,13 @@ def _params_text(params: dict) -> str:
 def _readings(ladder, params: dict, baseline_params: dict) -> str:
     """The fitted values in words, for the rungs whose effect has a ``reading`` (``Effect.reading``)."""
     from tuner.effects import EFFECTS
+    baseline = {n: v["value"] for n, v in baseline_params.items()}
     out = []
     for r in ladder:
         effect = EFFECTS.get(r["effect"])
         if effect is None or effect.reading is None or not all(p.name in params for p in effect.parameters):
             continue
         values = {p.name: params[p.name]["value"] for p in effect.parameters}
-        baseline = {n: v["value"] for n, v in baseline_params.items()}
         out.append(f"{r['effect']}: {effect.reading(values, baseline)}")
     return "; ".join(out)
 
