@@ -308,10 +308,20 @@ def _disk_full(*args, **kwargs):
     raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 
 
+_write_text = __import__("pathlib").Path.write_text
+
+
+def _full_for_data(self, text, *args, **kwargs):
+    """Path.write_text on a full disk: an empty file (the old probe) is still made, data is not."""
+    if text:
+        _disk_full()
+    return _write_text(self, text, *args, **kwargs)
+
+
 def test_a_full_disk_names_the_kernel_cache_not_out(kdir, monkeypatch, capsys):
     (kdir / f"{MOD_NAME}.py").unlink()
     monkeypatch.setattr(os, "write", _disk_full)
-    monkeypatch.setattr("pathlib.Path.write_text", _disk_full)      # how the module used to be written
+    monkeypatch.setattr("pathlib.Path.write_text", _full_for_data)      # how the module used to be written
     with pytest.raises(TunerInputError) as info:
         cache.kernel_for(TINY)
     msg = str(info.value)
@@ -327,3 +337,17 @@ def test_a_full_disk_while_numba_saves_names_the_kernel_cache(kdir, monkeypatch)
         run_tiny()
     msg = str(info.value)
     assert str(kdir / "__pycache__") in msg and "TUNER_KERNEL_CACHE" in msg
+
+
+def test_the_cli_says_the_kernel_cache_is_full_not_out(tmp_path, monkeypatch, capsys):
+    """The CLI blamed a full cache disk on --out ('write to another disk (--out / --json)')."""
+    from tuner.cli import main
+    from helpers import DATA
+    monkeypatch.setenv("TUNER_KERNEL_CACHE", str(tmp_path / "kernels"))
+    monkeypatch.setattr(cache, "_KERNELS", {})          # the seat kernel loads (and is written) afresh
+    monkeypatch.setattr(os, "write", _disk_full)
+    monkeypatch.setattr("pathlib.Path.write_text", _full_for_data)
+    rc = main(["simulate", str(DATA / "highway_85kmh.csv"), "--out", str(tmp_path / "out.csv")])
+    err = capsys.readouterr().err
+    assert rc == 2 and str(tmp_path / "kernels") in err and "TUNER_KERNEL_CACHE" in err
+    assert "--out" not in err and "Traceback" not in err
