@@ -24,6 +24,13 @@ from tuner.simulation.codegen import kernel_source
 
 NOBODY = 65534                      # another user's uid (the tests run as root, so chown works)
 
+
+def chown_nobody(path):
+    """Make ``path`` another user's (needs root: CI and the dev machines run as root)."""
+    if os.geteuid() != 0:
+        pytest.skip("making a file another user's needs root")
+    os.chown(path, NOBODY, NOBODY, follow_symlinks=False)
+
 SOURCE = '''
 @nb.njit(inline="always")
 def tiny_rhs(s, u, c, k):
@@ -171,7 +178,7 @@ def test_a_module_written_now_is_private(kdir, compiled):
 def _foreign_index(d, marker):
     nbi = index_file(d)
     nbi.write_bytes(pickle.dumps(_Marks(marker)))
-    os.chown(nbi, NOBODY, NOBODY)
+    chown_nobody(nbi)
 
 
 def _index_in_open_pycache(d, marker):
@@ -184,7 +191,7 @@ def _pycache_linked_elsewhere(d, marker):
     shutil.move(d / "__pycache__", elsewhere)
     index_file_in = next(elsewhere.glob(f"{MOD_NAME}.*.nbi"))
     index_file_in.write_bytes(pickle.dumps(_Marks(marker)))
-    os.chown(elsewhere, NOBODY, NOBODY)
+    chown_nobody(elsewhere)
     (d / "__pycache__").symlink_to(elsewhere)
 
 
@@ -215,7 +222,7 @@ def test_a_foreign_numba_cache_dir_means_no_numba_cache(kdir, compiled, tmp_path
     planted = os.path.join(where, index_file(compiled[0]).name)
     with open(planted, "wb") as f:
         pickle.dump(_Marks(marker), f)
-    os.chown(planted, NOBODY, NOBODY)
+    chown_nobody(planted)
     with pytest.warns(RuntimeWarning, match="without it"):
         np.testing.assert_array_equal(run_tiny(), compiled[1])     # compiled, not loaded
     assert not marker.exists()
@@ -257,7 +264,7 @@ def _world_writable(d):
 
 def _another_users(d):
     d.mkdir(mode=0o755)
-    os.chown(d, NOBODY, NOBODY)
+    chown_nobody(d)
 
 
 @pytest.mark.parametrize("plant", [_world_writable, _another_users])

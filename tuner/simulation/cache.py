@@ -187,9 +187,12 @@ def _load(model):
     folder = kernel_dir()
     path = folder / f"{mod_name}.py"
     data = text.encode("utf-8")
-    if not _holds(path, data):
-        _write_atomic(path, data)
-    _prepare_numba_dir(folder / "__pycache__")
+    try:
+        if not _holds(path, data):
+            _write_atomic(path, data)
+        _prepare_numba_dir(folder / "__pycache__")
+    except OSError as exc:                    # e.g. a planted folder at the module's name we cannot remove
+        raise _cache_error(exc, folder) from None
     integrate = _exec_module(mod_name, path, text).integrate
     _check_numba_cache(integrate, mod_name, folder)
     return integrate
@@ -207,8 +210,11 @@ def _holds(path: Path, data: bytes) -> bool:
         return False
     if not stat.S_ISREG(st.st_mode) or (_POSIX and st.st_uid != _uid()) or st.st_size != len(data):
         return False
-    # O_NONBLOCK: a fifo swapped in after the lstat must not hang the open
-    fd = os.open(path, os.O_RDONLY | _NOFOLLOW | getattr(os, "O_NONBLOCK", 0))
+    try:
+        # O_NONBLOCK: a fifo swapped in after the lstat must not hang the open
+        fd = os.open(path, os.O_RDONLY | _NOFOLLOW | getattr(os, "O_NONBLOCK", 0))
+    except OSError:
+        return False                          # unreadable (or a link by now): written again
     try:
         if not stat.S_ISREG(os.fstat(fd).st_mode):
             return False
@@ -264,8 +270,11 @@ def _prepare_numba_dir(d: Path) -> None:
     except FileNotFoundError:
         st = None
     if st is not None and _not_private(st):
-        _remove(d, st)
-        st = None
+        try:
+            _remove(d, st)
+            st = None
+        except OSError:
+            return                            # left as it is: _check_numba_cache judges where numba went
     if st is None:
         try:
             os.mkdir(d, 0o700)
