@@ -23,7 +23,8 @@ import pytest
 from tuner.errors import TunerInputError
 from tuner.simulation import cache
 
-from test_kernel_cache import MOD_NAME, NOBODY, TEXT, TINY, _Marks, compiled, forget, planted_module, run_tiny  # noqa: F401
+from test_kernel_cache import (MOD_NAME, NOBODY, TEXT, TINY, _Marks, compiled,  # noqa: F401 (compiled: a fixture)
+                               forget, planted_module, run_tiny)
 
 SEED = 28
 N_CASES = 240

@@ -163,6 +163,9 @@ def _cache_error(exc: OSError, folder: Path) -> KernelCacheError:
 # --- the module --------------------------------------------------------------------------------------
 
 def source_hash(model, text: str) -> str:
+    """12 hex digits of SHA-256 over the kernel text, the source of ``model.depends`` and numba's
+    version: the module's name, so a changed equation or numba never loads a stale kernel. The name
+    is predictable, so it is no proof of who wrote the file (``_holds`` checks that)."""
     h = hashlib.sha256(text.encode())
     for name in model.depends:
         h.update(inspect.getsource(sys.modules[name]).encode())
