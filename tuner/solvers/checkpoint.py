@@ -1,17 +1,24 @@
 """Solver checkpoints as data, never code: one NPZ of plain arrays plus a JSON header.
 
-Loading uses ``np.load(allow_pickle=False)``, so a planted file (a pickle, an object array, garbage)
-cannot run anything: it is refused with the file and the fix. The header carries a fingerprint of
-everything that defines the run (problem content, every record's content hash, solver options,
-seed, start point, tuner and pymoo versions); a resume with any difference is refused, naming what
-differs.
+Loading reads the zip and each member's .npy header itself, before any array is allocated: a
+planted file (a pickle, an object array, garbage) cannot run anything, and an NPZ "bomb" (a member
+that inflates to gigabytes, or a header declaring a huge shape) is refused from the zip's directory
+and the .npy header, beyond the caller's stated byte limit (``MAX_BYTES`` unless the solver gives
+its run's own). The header carries a fingerprint of everything that defines the run (problem
+content, every record's content hash, solver options, seed, start point, tuner and pymoo versions,
+and a hash of tuner's own source files); a resume with any difference is refused, naming what
+differs. The file is trusted for nothing else: the solver re-evaluates the restored values that
+can reach its result (see ``IslandGA._verify``).
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import io
 import json
+import math
 import zipfile
+import zlib
 from dataclasses import asdict, is_dataclass
 from pathlib import Path
 
@@ -21,6 +28,29 @@ from ..errors import TunerInputError
 
 FORMAT = "tuner-checkpoint/1"
 _FIX = "remove the checkpoint and run without --resume, or resume with exactly the run that wrote it"
+SOURCE_KEY = "tuner's code (sha256 of tuner/**/*.py)"
+MAX_BYTES = 256 * 2 ** 20       # default limit of a checkpoint's file and of its arrays once read [bytes]
+_MAX_MEMBERS = 64               # a checkpoint has a handful of arrays; more is not one
+
+
+def source_hash(root=None) -> str:
+    """SHA-256 over tuner's own ``*.py`` files (path and content, sorted by path): a checkpoint is
+    replayed by the code's own deterministic steps, so only the code that wrote it can continue it.
+    Without ``root``, the installed package, hashed once per process (158 files, ~2 MB)."""
+    return _own_source_hash() if root is None else _hash_tree(Path(root))
+
+
+@functools.cache
+def _own_source_hash() -> str:
+    return _hash_tree(Path(__file__).resolve().parent.parent)
+
+
+def _hash_tree(root: Path) -> str:
+    h = hashlib.sha256()
+    for f in sorted(root.rglob("*.py"), key=lambda p: p.relative_to(root).as_posix()):
+        data = f.read_bytes()
+        h.update(f"{f.relative_to(root).as_posix()}\0{len(data)}\0".encode() + data)   # lengths: no ambiguity
+    return h.hexdigest()
 
 
 def _jsonable(value):
@@ -76,6 +106,7 @@ def fingerprint(problem, *, solver: str, options, seed, x0) -> dict:
         "seed": _jsonable(seed),
         "x0 (start point)": None if x0 is None else _jsonable(np.asarray(x0, dtype=float)),
         "tuner version": _version(),
+        SOURCE_KEY: source_hash(),         # the version string never changed with the code; this does
         "pymoo version": pymoo_version,
     }
 
@@ -107,37 +138,102 @@ def save(path, header: dict, arrays: dict) -> None:
     atomic_write_bytes(path, buf.getvalue())
 
 
-def load(path) -> tuple[dict, dict]:
+def load(path, *, max_bytes: int = MAX_BYTES) -> tuple[dict, dict]:
     """(header, arrays) of a checkpoint; anything that is not one written by ``save`` is refused
-    (TunerInputError naming the file and the fix), and nothing in the file is ever executed."""
+    (TunerInputError naming the file and the fix), and nothing in the file is ever executed.
+
+    ``max_bytes`` bounds the file and the sum of its arrays as the zip's directory and the .npy
+    headers declare them, checked before anything is read, so a planted file cannot make tuner
+    allocate more than that."""
     path = Path(path)
-    where = "--resume"
+    data = _bytes_within(path, max_bytes)
+    if data.startswith(b"\x80"):         # protocol 2+ pickles open with PROTO; np.load would say the same
+        raise _refused(path, "holds pickled data, which tuner never loads (it could run code)")
+    if data.startswith(b"\x93NUMPY"):
+        raise _refused(path, "is a single array, not a tuner checkpoint archive")
     try:
-        with np.load(path, allow_pickle=False) as z:
-            if not isinstance(z, np.lib.npyio.NpzFile):
-                raise ValueError("a single array, not a checkpoint archive")
-            arrays = {k: z[k] for k in z.files}
-    except (ValueError, OSError, EOFError, zipfile.BadZipFile, KeyError) as exc:
-        text = str(exc)
-        what = ("holds pickled data, which tuner never loads (it could run code)" if "pickle" in text
-                else f"is not a tuner checkpoint ({text[:120]})")
-        raise TunerInputError(what, source=str(path), where=where, fix=_FIX) from None
+        with zipfile.ZipFile(io.BytesIO(data)) as zf:
+            arrays = _read_members(path, zf, max_bytes)
+    except TunerInputError:
+        raise
+    except (zipfile.BadZipFile, zipfile.LargeZipFile, zlib.error, EOFError, OSError, ValueError,
+            NotImplementedError, RuntimeError, OverflowError) as exc:
+        raise _refused(path, f"is not a tuner checkpoint ({str(exc)[:120] or type(exc).__name__})") from None
+    if "header_json" not in arrays or arrays["header_json"].dtype != np.uint8 or arrays["header_json"].ndim != 1:
+        raise _refused(path, "is not a tuner checkpoint (no header)")
     try:
         header = json.loads(arrays.pop("header_json").tobytes().decode())
         if not isinstance(header, dict) or header.get("format") != FORMAT:
             raise ValueError(f"format {header.get('format') if isinstance(header, dict) else header!r}")
-    except (KeyError, ValueError, UnicodeDecodeError) as exc:
-        raise TunerInputError(f"is not a tuner checkpoint (header: {str(exc)[:120]})", source=str(path),
-                              where=where, fix=_FIX) from None
-    for name, arr in arrays.items():
-        if arr.dtype.kind not in "biuf":
-            raise TunerInputError(f"is not a tuner checkpoint (array {name!r} of type {arr.dtype})",
-                                  source=str(path), where=where, fix=_FIX)
+    except (ValueError, UnicodeDecodeError, RecursionError) as exc:     # RecursionError: [[[[...]]]]
+        raise _refused(path, f"is not a tuner checkpoint (header: {str(exc)[:120]})") from None
     return header, arrays
 
 
+def _refused(path, what: str) -> TunerInputError:
+    return TunerInputError(what, source=str(path), where="--resume", fix=_FIX)
+
+
+def _bytes_within(path: Path, max_bytes: int) -> bytes:
+    try:
+        size = path.stat().st_size
+        if size > max_bytes:
+            raise _refused(path, f"is {size} bytes, more than a checkpoint of this run can be ({max_bytes} bytes)")
+        return path.read_bytes()
+    except OSError as exc:
+        raise _refused(path, f"cannot be read ({exc.strerror or exc})") from None
+
+
+def _read_members(path: Path, zf: zipfile.ZipFile, max_bytes: int) -> dict:
+    """Every member as an array, after the zip's directory says all of them fit in ``max_bytes``
+    (a member inflates to at most its ``file_size``: zipfile stops there, and checks the CRC)."""
+    infos = zf.infolist()
+    if len(infos) > _MAX_MEMBERS:
+        raise _refused(path, f"is not a tuner checkpoint ({len(infos)} members)")
+    declared = sum(info.file_size for info in infos)
+    if declared > max_bytes:
+        raise _refused(path, f"declares {declared} bytes of arrays, more than a checkpoint of this run can hold "
+                             f"({max_bytes} bytes); it is not one this run wrote")
+    arrays = {}
+    for info in infos:
+        name = info.filename[:-4] if info.filename.endswith(".npy") else ""
+        if not name or "/" in name or name in arrays or info.compress_type not in (zipfile.ZIP_STORED,
+                                                                                     zipfile.ZIP_DEFLATED):
+            raise _refused(path, f"is not a tuner checkpoint (member {info.filename[:60]!r})")
+        arrays[name] = _npy(path, name, zf.read(info))
+    return arrays
+
+
+def _npy(path: Path, name: str, raw: bytes) -> np.ndarray:
+    """One .npy member: plain numbers only, and exactly as many bytes as its header declares."""
+    fh = io.BytesIO(raw)
+    version = np.lib.format.read_magic(fh)
+    if version not in ((1, 0), (2, 0)):
+        raise ValueError(f"array {name!r}: .npy version {version}")
+    read_header = np.lib.format.read_array_header_1_0 if version == (1, 0) else np.lib.format.read_array_header_2_0
+    shape, fortran, dtype = read_header(fh)
+    if dtype.hasobject or dtype.fields is not None or dtype.kind not in "biuf":
+        raise _refused(path, f"is not a tuner checkpoint (array {name!r} of type {dtype})")
+    count = math.prod(int(n) for n in shape)              # Python ints: a declared 2**62 cannot overflow
+    body = raw[fh.tell():]
+    if count * dtype.itemsize != len(body):
+        raise _refused(path, f"is not a tuner checkpoint (array {name!r} declares shape {tuple(shape)}, "
+                             f"{count * dtype.itemsize} bytes, and holds {len(body)})")
+    return np.frombuffer(body, dtype=dtype).reshape(shape, order="F" if fortran else "C").copy()
+
+
 def check_same_run(path, header: dict, current: dict) -> None:
-    diff = differences(header.get("fingerprint", {}), current)
+    saved = header.get("fingerprint")
+    if not isinstance(saved, dict):
+        raise corrupt(path, "its header has no fingerprint of the run")
+    if saved.get(SOURCE_KEY) != current.get(SOURCE_KEY):
+        old = str(saved.get(SOURCE_KEY, "<absent>"))[:12]
+        raise TunerInputError(f"was written by other code than this tuner's (tuner's code sha256 {old}... in the "
+                              f"checkpoint, {str(current.get(SOURCE_KEY))[:12]}... now): a resume replays the "
+                              f"run's own steps, so only the code that wrote it can continue it", source=str(path),
+                              where="--resume", fix="finish the run with the tuner that wrote the checkpoint, or "
+                              "remove the checkpoint and run without --resume (the run starts over)")
+    diff = differences(saved, current)
     if diff:
         raise TunerInputError("belongs to another run: " + "; ".join(diff), source=str(path), where="--resume",
                               fix=_FIX)

@@ -17,13 +17,16 @@ Seeds: one seed -> SeedSequence -> one child per island; islands are stepped in 
 the population evaluation is bit-identical for any number of workers, so the result is too.
 Checkpoints (``supports_checkpoint``): with ``checkpoint=path`` every generation's evaluations (arrays)
 and the progress history are written atomically after each generation as data (``solvers.checkpoint``:
-NPZ + JSON, never a pickle), with a fingerprint of the whole run; ``resume=True`` refuses a checkpoint
-of any other run, replays the seeded GA on the saved evaluations (checking it asks for exactly the
-saved points) and ends where the uninterrupted run ends. A ``StopRule`` (e.g. ``max_iterations``) interrupts a run between
-generations with status "stopped".
+NPZ + JSON, never a pickle), with a fingerprint of the whole run, tuner's code included; ``resume=True``
+refuses a checkpoint of any other run, replays the seeded GA on the saved evaluations (checking it asks
+for exactly the saved points and that the saved history is the one they give), re-evaluates the saved
+values that can reach the result (each island's best of every generation, the last generation, the
+islands' populations) and refuses the file if one differs, and ends where the uninterrupted run ends.
+A ``StopRule`` (e.g. ``max_iterations``) interrupts a run between generations with status "stopped".
 """
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -40,7 +43,7 @@ from pymoo.problems.static import StaticProblem
 
 from ..problems.problem import Evaluation
 from . import checkpoint as ckpt
-from .base import Solver
+from .base import Progress, Solver
 from .result import OptimizationResult
 
 
@@ -239,38 +242,145 @@ class IslandGA(Solver):
                                "history": run.history, "elapsed_s": run.elapsed_s}, arrays)
 
     def _replay(self, problem, run, islands, state, x0, checkpoint, fp):
-        """Rebuild the run from a checkpoint: same fingerprint, then each saved generation's points must
-        be exactly those the seeded GA asks for again, else the file is refused."""
-        header, arrays = ckpt.load(checkpoint)
+        """Rebuild the run from a checkpoint, trusting the file for nothing it cannot prove: the
+        fingerprint must be this run's (code included), each saved generation's points must be exactly
+        those the seeded GA asks for again, the progress history must be the one its evaluations give,
+        and the values that can reach the result are re-evaluated (``_verify``). Else it is refused."""
+        header, arrays = ckpt.load(checkpoint, max_bytes=self._checkpoint_limit(problem))
         ckpt.check_same_run(checkpoint, header, fp)
-        try:
-            sizes = [int(n) for n in arrays["generation_sizes"]]
-            X_all, F_all = arrays["X"].astype(float), arrays["F"].astype(float)
-            G_all, failed_all = arrays["G"].astype(float), arrays["failed"].astype(bool)
-            names = [str(n) for n in header["extras"]]
-            extras_all = {n: arrays[f"extra_{k}"].astype(float) for k, n in enumerate(names)}
-            history, elapsed = list(header["history"]), float(header["elapsed_s"])
-        except (KeyError, TypeError, ValueError) as exc:
-            raise ckpt.corrupt(checkpoint, f"missing or malformed entry {exc}") from None
-        n_total = sum(sizes)
-        if len(sizes) > self.options.generations or any(len(a) != n_total for a in
-                                                        (X_all, F_all, G_all, failed_all, *extras_all.values())):
-            raise ckpt.corrupt(checkpoint, "array lengths do not match its generations")
-        start = 0
-        ev_ = run.evaluator
-        for gen, n in enumerate(sizes):
-            sl = slice(start, start + n)
-            start += n
+        saved = self._restored(problem, checkpoint, header, arrays)
+        history, ev_ = [], run.evaluator
+        for gen, sl in enumerate(saved["slices"]):
             asks = self._ask(islands, problem, gen, x0)
             X = np.vstack([pop.get("X") for pop in asks])
-            if X.shape != X_all[sl].shape or not np.array_equal(X, X_all[sl]):
+            if X.shape != saved["X"][sl].shape or not np.array_equal(X, saved["X"][sl]):
                 raise ckpt.corrupt(checkpoint, f"generation {gen + 1}'s points are not the ones this run asks for")
-            G = G_all[sl].reshape(n, problem.n_constraints)
-            ev = Evaluation(F_all[sl], G, failed_all[sl], {k: v[sl] for k, v in extras_all.items()})
+            ev = Evaluation(saved["F"][sl], saved["G"][sl], saved["failed"][sl],
+                            {k: v[sl] for k, v in saved["extras"].items()})
             self._tell(problem, islands, asks, X, ev, state)
             state["blocks"].append((X, ev.F, ev.G, ev.failed, dict(ev.extras)))
             ev_.archive.add(ev_.run, gen + 1, X, ev.F, ev.G, ev.failed)
-            ev_.n_evaluations += n
+            ev_.n_evaluations += len(X)
             ev_.n_failed += int(np.sum(ev.failed))
+            history.append(self._checked_entry(run, state, gen, saved["history"][gen], checkpoint))
+        self._verify(problem, run, islands, saved, checkpoint)
         run.history = history
-        run.elapsed_before_s = elapsed
+        run.elapsed_before_s = saved["elapsed_s"]
+
+    def _checkpoint_limit(self, problem) -> int:
+        """Bytes a checkpoint of this run can take, with room to spare: its arrays (one row of X, F,
+        G, failed and extras per evaluation) twice over, plus the JSON header (~0.5 kB a generation
+        of history, the fingerprint). A file declaring more is no checkpoint of this run."""
+        o = self.options
+        rows = o.islands * o.subpopulation * o.generations
+        per_row = 8 * (len(problem.free) + 2 * problem.n_constraints + 2)
+        return 2 * rows * per_row + 4 * 2 ** 20 + 4096 * o.generations
+
+    def _restored(self, problem, checkpoint, header, arrays) -> dict:
+        """The saved arrays and header entries, each of the type and shape this run writes; any
+        other is refused, so the replay below never meets a malformed value."""
+        o, bad = self.options, (lambda why: ckpt.corrupt(checkpoint, why))
+        try:
+            names = header["extras"]
+            history, elapsed = header["history"], header["elapsed_s"]
+            sizes = arrays["generation_sizes"]
+            if not (isinstance(names, list) and all(isinstance(n, str) for n in names)
+                    and len(set(names)) == len(names)):
+                raise bad("'extras' is not a list of distinct names")
+            expected = {"X", "F", "G", "failed", "generation_sizes", *(f"extra_{k}" for k in range(len(names)))}
+            if set(arrays) != expected:
+                raise bad(f"its arrays are {sorted(arrays)}, a checkpoint of this run holds {sorted(expected)}")
+            n_gen, per_gen = len(sizes), o.islands * o.subpopulation
+            if sizes.ndim != 1 or sizes.dtype.kind not in "iu" or not 1 <= n_gen <= o.generations \
+                    or np.any(sizes != per_gen) or header["generation"] != n_gen:
+                raise bad(f"'generation_sizes' is not 1 to {o.generations} generations of {per_gen} points")
+            if not (isinstance(history, list) and len(history) == n_gen and all(isinstance(h, dict) for h in history)):
+                raise bad(f"its progress history is not one entry per generation ({n_gen})")
+            if isinstance(elapsed, bool) or not isinstance(elapsed, (int, float)) or not 0 <= elapsed < math.inf:
+                raise bad(f"'elapsed_s' is {elapsed!r}, not a run time in seconds")
+        except KeyError as exc:
+            raise bad(f"it has no {exc}") from None
+        n, n_var, n_con = n_gen * per_gen, len(problem.free), problem.n_constraints
+        shapes = {"X": (n, n_var), "F": (n,), "G": (n, n_con), "failed": (n,),
+                  **{f"extra_{k}": (n,) for k in range(len(names))}}
+        for key, shape in shapes.items():
+            a = arrays[key]
+            if a.shape != shape or a.dtype.kind not in ("biu" if key == "failed" else "f"):
+                raise bad(f"array {key!r} is {a.dtype} {a.shape}, this run writes {shape}")
+        F, G, failed = arrays["F"].astype(float), arrays["G"].astype(float), arrays["failed"]
+        if not np.all((failed == 0) | (failed == 1)):
+            raise bad("'failed' holds values other than 0 and 1")
+        failed = failed.astype(bool)
+        # every problem's evaluate gives a failed point F = G = +inf: a cheap check on every row
+        if not (np.all(F[failed] == np.inf) and np.all(G[failed] == np.inf)):
+            raise bad("it has failed points with finite objective or constraint values, which no evaluation gives")
+        return {"X": arrays["X"].astype(float), "F": F, "G": G, "failed": failed,
+                "extras": {name: arrays[f"extra_{k}"].astype(float) for k, name in enumerate(names)},
+                "slices": [slice(g * per_gen, (g + 1) * per_gen) for g in range(n_gen)],
+                "history": history, "elapsed_s": float(elapsed)}
+
+    def _checked_entry(self, run, state, gen, entry, checkpoint) -> dict:
+        """Generation ``gen``'s saved progress entry, which must be what ``run.report`` gave for the
+        replayed state (its wall time aside), so no planted best value reaches the history."""
+        b, ev_ = state["best"], run.evaluator
+        elapsed = entry.get("elapsed_s")
+        if isinstance(elapsed, bool) or not isinstance(elapsed, (int, float)) or not 0 <= elapsed < math.inf:
+            raise ckpt.corrupt(checkpoint, f"its progress history's generation {gen + 1} has no run time")
+        expected = Progress(run.solver, gen + 1, ev_.n_evaluations, ev_.n_failed, float(b[3]), bool(b[0] <= 0),
+                            float(elapsed), run.max_iterations, {"best_scored": b[1]}).to_dict()
+        if entry != expected:
+            raise ckpt.corrupt(checkpoint, f"its progress history's generation {gen + 1} is not what its "
+                                           f"evaluations give (best objective {entry.get('best_f')!r}, "
+                                           f"re-derived {expected['best_f']!r})")
+        return expected
+
+    def _verify(self, problem, run, islands, saved, checkpoint) -> None:
+        """Re-evaluate every restored value that can reach the result, and refuse the checkpoint if
+        one differs beyond ``VERIFY_RTOL``: each island's best point of every generation (the
+        reported best is one of them), every point of the last saved generation (its values steer
+        the continuation, and no later saved point checks them) and every point an island's
+        population still holds (elites and migrants of earlier generations). Any other saved value
+        steered only which points came next, and those are the saved points, checked exactly above."""
+        rows = self._rows_to_verify(problem, islands, saved)
+        ev = problem.evaluate(saved["X"][rows], backend=run.evaluator.backend)
+        checks = [("objective", ev.F, saved["F"][rows]), ("failed", ev.failed, saved["failed"][rows])]
+        checks += [(f"constraint {name}", ev.G[:, j], saved["G"][rows, j])
+                   for j, (name, _) in enumerate(problem.constraints)]
+        if set(ev.extras) != set(saved["extras"]):
+            raise ckpt.corrupt(checkpoint, f"its extra values {sorted(saved['extras'])} are not the ones this run "
+                                           f"records ({sorted(ev.extras)})")
+        checks += [(name, ev.extras[name], saved["extras"][name][rows]) for name in sorted(ev.extras)]
+        per_gen = self.options.islands * self.options.subpopulation
+        for what, new, old in checks:
+            bad = ~_agree(np.asarray(new, dtype=float), np.asarray(old, dtype=float))
+            if bad.any():
+                k = int(np.argmax(bad))
+                gen, i = divmod(int(rows[k]), per_gen)
+                point = ", ".join(f"{n}={v!r}" for n, v in zip(problem.names, saved["X"][rows[k]]))
+                raise ckpt.corrupt(checkpoint, f"generation {gen + 1}'s point {i + 1} ({point}) re-evaluates to "
+                                               f"{what} {float(new[k])!r}, the checkpoint says {float(old[k])!r}")
+
+    def _rows_to_verify(self, problem, islands, saved) -> np.ndarray:
+        o = self.options
+        scored = penalised(saved["F"], saved["G"], o) if o.constraint_handling == "penalty" else saved["F"]
+        viol = np.where(saved["failed"], np.inf, np.sum(np.maximum(saved["G"], 0), axis=1))
+        rows = set(range(saved["slices"][-1].start, saved["slices"][-1].stop))
+        for start in range(0, len(scored), o.subpopulation):            # each island's block of each generation
+            block = slice(start, start + o.subpopulation)
+            rows.add(start + int(np.lexsort([scored[block], viol[block]])[0]))
+        where = {}
+        for r, x in enumerate(saved["X"]):
+            where.setdefault(x.tobytes(), []).append(r)
+        for alg in islands:
+            for x in alg.pop.get("X"):
+                rows.update(where.get(np.asarray(x, dtype=float).tobytes(), ()))
+        return np.array(sorted(rows), dtype=np.int64)
+
+
+VERIFY_RTOL = 1e-12     # the same code on the same inputs gives the same bits; this only absorbs round-off
+
+
+def _agree(new, old):
+    """Elementwise: equal (inf included), or within VERIFY_RTOL of each other."""
+    with np.errstate(invalid="ignore"):
+        return (new == old) | (np.abs(new - old) <= VERIFY_RTOL * np.maximum(np.abs(new), np.abs(old)))
