@@ -1,6 +1,7 @@
 """Checkpoints that prove themselves (issue 28, findings 6 and 9): a resume re-evaluates every restored
 value that can reach the result and refuses the file if one differs, the fingerprint carries a hash of
-tuner's own code, and an NPZ "bomb" is refused before anything is allocated."""
+tuner's own code, an NPZ "bomb" is refused before anything is allocated, and a bad --warm-start file
+gets one message naming the file, where in it, and the fix."""
 from __future__ import annotations
 
 import io
@@ -13,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cli_inputs import make_inputs
+from cli_inputs import assert_refused, make_inputs, run
 from tuner.errors import TunerInputError
 from tuner.solvers import StopRule, get_solver
 from tuner.solvers import checkpoint as ckpt
@@ -191,3 +192,35 @@ def test_a_zip_bomb_member_is_refused_from_the_zip_directory(problem, tmp_path):
     finally:
         tracemalloc.stop()
     assert peak < 64 * 2 ** 20, peak
+
+
+# ------------------------------------------------------------------------------- --warm-start
+WARM_STARTS = {   # content -> what the one message must name
+    "not_json": ('{"params": {"C_1": {"value": 700.0},}\n', ["line 1 column 37"]),
+    "not_json_line_3": ('{\n  "params": {\n    "C_1": {"value": 7OO}\n  }\n}\n', ["line 3 column 23"]),
+    "list_of_strings": ('["C_1", "700"]', ["params"]),
+    "no_params": ('{"x": [700.0]}', ["params"]),
+    "params_a_list": ('{"params": [700.0]}', ["params"]),
+    "missing_parameter": ('{"params": {"K_s1": {"value": 17300.0}}}', ["C_1"]),
+    "no_value": ('{"params": {"C_1": {"initial": 700.0}}}', ["params.C_1.value"]),
+    "value_a_string": ('{"params": {"C_1": {"value": "700"}}}', ["params.C_1.value"]),
+    "value_a_bool": ('{"params": {"C_1": {"value": true}}}', ["params.C_1.value"]),
+    "value_a_list": ('{"params": {"C_1": {"value": [700.0]}}}', ["params.C_1.value"]),
+    "nan": ('{"params": {"C_1": {"value": NaN}}}', ["params.C_1.value"]),
+    "infinity": ('{"params": {"C_1": {"value": -Infinity}}}', ["params.C_1.value"]),
+    "binary": (b"\x89PNG\r\n\x1a\n\xff\xfe", []),
+    "empty": ("", []),
+}
+
+
+@pytest.mark.parametrize("case", sorted(WARM_STARTS))
+def test_a_bad_warm_start_gets_one_message_naming_the_file_and_where(tmp_path, case):
+    """Finding 9: a non-JSON --warm-start gave a garbled message ("has no value for free parameter
+    Expecting value: line 1 column 1 (char 0)")."""
+    content, names = WARM_STARTS[case]
+    prob, _ = make_inputs(tmp_path / "in")
+    ws = tmp_path / "earlier.json"
+    (ws.write_bytes if isinstance(content, bytes) else ws.write_text)(content)
+    code, _, err = run(["identify", prob, "--warm-start", ws, "--out", tmp_path / "o", "--quiet"])
+    assert_refused(code, err, "earlier.json", "--warm-start", "Fix:", *names)
+    assert "has no value for free parameter Expecting" not in err and "(char " not in err, err

@@ -320,27 +320,75 @@ def _check_scheduler(address, timeout_s: float = 3.0) -> None:
 
 
 def _warm_start(path: Path, problem):
-    """The free parameters' values from an earlier result.json (SI), as a start point."""
+    """The free parameters' values from an earlier result.json (SI), as a start point; any other file
+    is refused with one message naming it, where in it (line and column, or the key) and the fix."""
     import numpy as np
+    params = _warm_start_params(path, _warm_start_json(path))
+    return np.array([_warm_start_value(path, params, name, problem.names) for name in problem.names])
+
+
+_WS_FIX = "give the result.json an earlier `tuner optimize/identify --out DIR` wrote"
+_WS_MAX_BYTES = 64 * 2 ** 20
+
+
+def _warm_start_json(path: Path):
+    def refuse(what, fix=_WS_FIX):
+        return TunerInputError(what, source=str(path), where="--warm-start", fix=fix)
     if path.is_dir():
-        raise TunerInputError("is a folder, not a result file", source=str(path), where="--warm-start",
-                              fix=f"give the result file in it, e.g. --warm-start {path / 'result.json'}")
+        raise refuse("is a folder, not a result file", fix=f"give the result file in it, e.g. --warm-start "
+                                                           f"{path / 'result.json'}")
     try:
-        params = json.loads(path.read_text(encoding="utf-8"))["params"]
-        x = np.array([float(params[n]["value"]) for n in problem.names])
+        if path.stat().st_size > _WS_MAX_BYTES:         # a result.json is a few kB; never read a huge file whole
+            raise refuse(f"is {path.stat().st_size} bytes, far more than a result.json ({_WS_MAX_BYTES} at most)")
+        text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise TunerInputError("no such result file", source=str(path), where="--warm-start",
-                              fix="give the result.json an earlier `tuner optimize/identify --out DIR` wrote") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise TunerInputError(f"cannot be read ({exc})", source=str(path), where="--warm-start",
-                              fix="give a readable result.json of an earlier run") from None
-    except (KeyError, ValueError, TypeError) as exc:
-        raise TunerInputError(f"has no value for free parameter {exc}", source=str(path), where="--warm-start",
-                              fix=f"use a result of a problem with the free parameters {', '.join(problem.names)}") from None
-    if not np.all(np.isfinite(x)):
-        raise TunerInputError(f"holds non-finite start values {x.tolist()}", source=str(path), where="--warm-start",
-                              fix="use the result of a run that finished with finite parameters")
-    return x
+        raise refuse("no such result file") from None
+    except UnicodeDecodeError as exc:
+        raise refuse(f"is not a text file (byte {exc.start} is not UTF-8), so not a result.json") from None
+    except OSError as exc:
+        raise refuse(f"cannot be read ({exc.strerror or exc})",
+                     fix="give a readable result.json of an earlier run") from None
+    if not text.strip():
+        raise refuse("is empty, not a result.json")
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:      # its msg, lineno and colno say where, without json's "(char N)"
+        raise refuse(f"is not JSON: {exc.msg} at line {exc.lineno} column {exc.colno}",
+                     fix=f"correct line {exc.lineno} of it, or {_WS_FIX}") from None
+    except RecursionError:
+        raise refuse("is not a result.json (its JSON is nested too deeply to read)") from None
+
+
+def _warm_start_params(path: Path, data) -> dict:
+    params = data.get("params") if isinstance(data, dict) else None
+    if not isinstance(params, dict):
+        held = "a JSON " + type(data).__name__ if not isinstance(data, dict) else (
+            "no 'params'" if "params" not in data else f"'params' as a {type(params).__name__}")
+        raise TunerInputError(f"has no 'params' table of the free parameters' values (it holds {held})",
+                              source=str(path), where="--warm-start",
+                              fix=f"{_WS_FIX}: it maps each free parameter to {{\"value\": number}}")
+    return params
+
+
+def _warm_start_value(path: Path, params: dict, name: str, names) -> float:
+    import math
+    key = f"params.{name}.value"
+    entry = params.get(name)
+    if entry is None:
+        raise TunerInputError(f"has no value for free parameter {name!r} ({key})", source=str(path),
+                              where="--warm-start",
+                              fix=f"use a result of a problem with the free parameters {', '.join(names)}")
+    value = entry.get("value") if isinstance(entry, dict) else None
+    try:        # a JSON bool is an int to Python, and an integer of 400 digits overflows a float
+        number = math.nan if isinstance(value, bool) or not isinstance(value, (int, float)) else float(value)
+    except OverflowError:
+        number = math.inf
+    if not math.isfinite(number):
+        shown = repr(value) if isinstance(value, float) else json.dumps(value)[:60]     # nan, inf; "700", [1]
+        raise TunerInputError(f"{key} is {shown}, not a finite number [SI]", source=str(path), where="--warm-start",
+                              fix="use the result of a run that finished with finite parameters, or write the "
+                                  "start value as a number")
+    return number
 
 
 MIN_SIMULATE_S = 1.0     # shorter records give NaN spectra and a meaningless weighted RMS
