@@ -26,6 +26,7 @@ A ``StopRule`` (e.g. ``max_iterations``) interrupts a run between generations wi
 """
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -80,7 +81,8 @@ class IslandGAOptions:
 def penalised(F, G, opts: IslandGAOptions):
     """Exterior penalty of Table 2; infeasibility only adds when a constraint is violated."""
     viol = np.sum(np.maximum(G, 0.0), axis=1) if G.size else np.zeros(len(F))
-    pen = np.where(viol > 0, opts.penalty_multiplier * (opts.penalty_base + viol) ** opts.penalty_exponent, 0.0)
+    with np.errstate(over="ignore"):         # a huge violation's penalty is inf: as bad as it gets, no warning
+        pen = np.where(viol > 0, opts.penalty_multiplier * (opts.penalty_base + viol) ** opts.penalty_exponent, 0.0)
     with np.errstate(invalid="ignore"):
         return np.where(np.isfinite(F) & np.isfinite(viol), F + pen, np.inf)
 
@@ -262,8 +264,13 @@ class IslandGA(Solver):
             ev_.archive.add(ev_.run, gen + 1, X, ev.F, ev.G, ev.failed)
             ev_.n_evaluations += len(X)
             ev_.n_failed += int(np.sum(ev.failed))
-            history.append(self._checked_entry(run, state, gen, saved["history"][gen], checkpoint))
-        self._verify(problem, run, islands, saved, checkpoint)
+            history.append(self._expected_entry(run, state, gen, saved["history"][gen], checkpoint))
+        self._verify(problem, run, islands, saved, checkpoint)     # first: it names a planted value best
+        for gen, (entry, expected) in enumerate(zip(saved["history"], history)):
+            if entry != expected:
+                raise ckpt.corrupt(checkpoint, f"its progress history's generation {gen + 1} is not what its "
+                                               f"evaluations give (best objective {entry.get('best_f')!r}, "
+                                               f"re-derived {expected['best_f']!r})")
         run.history = history
         run.elapsed_before_s = saved["elapsed_s"]
 
@@ -290,10 +297,12 @@ class IslandGA(Solver):
             expected = {"X", "F", "G", "failed", "generation_sizes", *(f"extra_{k}" for k in range(len(names)))}
             if set(arrays) != expected:
                 raise bad(f"its arrays are {sorted(arrays)}, a checkpoint of this run holds {sorted(expected)}")
-            n_gen, per_gen = len(sizes), o.islands * o.subpopulation
+            n_gen, per_gen = sizes.size, o.islands * o.subpopulation
             if sizes.ndim != 1 or sizes.dtype.kind not in "iu" or not 1 <= n_gen <= o.generations \
-                    or np.any(sizes != per_gen) or header["generation"] != n_gen:
+                    or np.any(sizes != per_gen):
                 raise bad(f"'generation_sizes' is not 1 to {o.generations} generations of {per_gen} points")
+            if header["generation"] != n_gen or isinstance(header["generation"], bool):
+                raise bad(f"its 'generation' is {json.dumps(header['generation'])[:40]}, its arrays hold {n_gen}")
             if not (isinstance(history, list) and len(history) == n_gen and all(isinstance(h, dict) for h in history)):
                 raise bad(f"its progress history is not one entry per generation ({n_gen})")
             if isinstance(elapsed, bool) or not isinstance(elapsed, (int, float)) or not 0 <= elapsed < math.inf:
@@ -305,8 +314,9 @@ class IslandGA(Solver):
                   **{f"extra_{k}": (n,) for k in range(len(names))}}
         for key, shape in shapes.items():
             a = arrays[key]
-            if a.shape != shape or a.dtype.kind not in ("biu" if key == "failed" else "f"):
-                raise bad(f"array {key!r} is {a.dtype} {a.shape}, this run writes {shape}")
+            kind, size = ("u", 1) if key == "failed" else ("f", 8)          # as _save writes them
+            if a.shape != shape or a.dtype.kind != kind or a.dtype.itemsize != size:
+                raise bad(f"array {key!r} is {a.dtype} {a.shape}, this run writes {kind}{size} {shape}")
         F, G, failed = arrays["F"].astype(float), arrays["G"].astype(float), arrays["failed"]
         if not np.all((failed == 0) | (failed == 1)):
             raise bad("'failed' holds values other than 0 and 1")
@@ -319,20 +329,15 @@ class IslandGA(Solver):
                 "slices": [slice(g * per_gen, (g + 1) * per_gen) for g in range(n_gen)],
                 "history": history, "elapsed_s": float(elapsed)}
 
-    def _checked_entry(self, run, state, gen, entry, checkpoint) -> dict:
-        """Generation ``gen``'s saved progress entry, which must be what ``run.report`` gave for the
-        replayed state (its wall time aside), so no planted best value reaches the history."""
+    def _expected_entry(self, run, state, gen, entry, checkpoint) -> dict:
+        """What ``run.report`` gave for generation ``gen`` of the replayed state, with the saved entry's
+        wall time: the saved entry must equal it, so no planted best value reaches the history."""
         b, ev_ = state["best"], run.evaluator
         elapsed = entry.get("elapsed_s")
         if isinstance(elapsed, bool) or not isinstance(elapsed, (int, float)) or not 0 <= elapsed < math.inf:
             raise ckpt.corrupt(checkpoint, f"its progress history's generation {gen + 1} has no run time")
-        expected = Progress(run.solver, gen + 1, ev_.n_evaluations, ev_.n_failed, float(b[3]), bool(b[0] <= 0),
-                            float(elapsed), run.max_iterations, {"best_scored": b[1]}).to_dict()
-        if entry != expected:
-            raise ckpt.corrupt(checkpoint, f"its progress history's generation {gen + 1} is not what its "
-                                           f"evaluations give (best objective {entry.get('best_f')!r}, "
-                                           f"re-derived {expected['best_f']!r})")
-        return expected
+        return Progress(run.solver, gen + 1, ev_.n_evaluations, ev_.n_failed, float(b[3]), bool(b[0] <= 0),
+                        float(elapsed), run.max_iterations, {"best_scored": b[1]}).to_dict()
 
     def _verify(self, problem, run, islands, saved, checkpoint) -> None:
         """Re-evaluate every restored value that can reach the result, and refuse the checkpoint if
@@ -356,7 +361,7 @@ class IslandGA(Solver):
             if bad.any():
                 k = int(np.argmax(bad))
                 gen, i = divmod(int(rows[k]), per_gen)
-                point = ", ".join(f"{n}={v!r}" for n, v in zip(problem.names, saved["X"][rows[k]]))
+                point = ", ".join(f"{n}={float(v)!r}" for n, v in zip(problem.names, saved["X"][rows[k]]))
                 raise ckpt.corrupt(checkpoint, f"generation {gen + 1}'s point {i + 1} ({point}) re-evaluates to "
                                                f"{what} {float(new[k])!r}, the checkpoint says {float(old[k])!r}")
 
@@ -381,6 +386,9 @@ VERIFY_RTOL = 1e-12     # the same code on the same inputs gives the same bits; 
 
 
 def _agree(new, old):
-    """Elementwise: equal (inf included), or within VERIFY_RTOL of each other."""
-    with np.errstate(invalid="ignore"):
-        return (new == old) | (np.abs(new - old) <= VERIFY_RTOL * np.maximum(np.abs(new), np.abs(old)))
+    """Elementwise: equal (an infinity only to itself, NaN to NaN), or both finite and within
+    VERIFY_RTOL of each other (the tolerance must not let inf pass as near anything)."""
+    with np.errstate(invalid="ignore", over="ignore"):
+        close = np.isfinite(new) & np.isfinite(old) & (np.abs(new - old) <= VERIFY_RTOL * np.maximum(np.abs(new),
+                                                                                                   np.abs(old)))
+    return (new == old) | (np.isnan(new) & np.isnan(old)) | close
