@@ -145,6 +145,45 @@ def test_a_checkpoint_of_other_code_is_refused_with_a_clear_message(problem, tmp
     assert "c.npz" in text and "tuner's code" in text and "Fix:" in text
 
 
+def test_a_code_change_refuses_the_old_checkpoint_end_to_end(tmp_path):
+    """A checkpoint written by a copy of tuner, resumed by the same copy after one comment was added to
+    a file the run never uses: refused (exit 2, one message), because the code is not the same."""
+    import subprocess
+    import sys
+
+    import tuner
+    code = tmp_path / "code"
+    shutil.copytree(Path(tuner.__file__).parent, code / "tuner", ignore=shutil.ignore_patterns("__pycache__"))
+    prob, _ = make_inputs(tmp_path / "in")
+    out = tmp_path / "o"
+    env = {**__import__("os").environ, "PYTHONPATH": str(code)}
+    write = ("import sys; from tuner.problems.definition import load_problem; from tuner.solvers import StopRule, "
+             "get_solver; p = load_problem(sys.argv[1]); get_solver('ga', **p.options['solver']['ga']).solve(p, "
+             "seed=2026, checkpoint=sys.argv[2], stop=StopRule(max_iterations=1)); import tuner; print(tuner.__file__)")
+    out.mkdir()
+    w = subprocess.run([sys.executable, "-c", write, str(prob), str(out / "checkpoint.npz")], env=env, cwd=tmp_path,
+                       capture_output=True, text=True, timeout=300)
+    assert w.returncode == 0 and w.stdout.startswith(str(code)), w.stderr
+    edited = code / "tuner" / "solvers" / "least_squares.py"
+    edited.write_text(edited.read_text() + "\n# a comment: the code is no longer the code that wrote the checkpoint\n")
+    r = subprocess.run([sys.executable, "-m", "tuner.cli", "identify", str(prob), "--out", str(out), "--resume",
+                        "--seed", "2026", "--quiet"], env=env, cwd=tmp_path, capture_output=True, text=True,
+                       timeout=300)
+    assert_refused(r.returncode, r.stderr, "checkpoint.npz", "--resume", "tuner's code", "Fix:")
+
+
+@pytest.mark.parametrize("what,value", [("F", np.inf), ("F", -np.inf), ("G", np.inf), ("G", -np.inf),
+                                        ("extra_0", np.inf), ("extra_0", np.nan)])
+def test_an_infinity_planted_in_the_last_generation_is_refused(problem, tmp_path, what, value):
+    """The fuzz found it: a relative tolerance let inf pass as near any value (|inf - x| <= 1e-12 * inf)."""
+    path = _partial(problem, tmp_path / "c.npz")
+    a = _arrays(path)[what].copy()
+    a[9] = value                                             # generation 2 (the last saved), second point
+    _rewrite(path, {what: a})
+    with pytest.raises(TunerInputError, match="c.npz"):
+        _resume(problem, path)
+
+
 # ----------------------------------------------------------------------------- NPZ bombs
 def _npy_header(shape, dtype="<f8") -> bytes:
     buf = io.BytesIO()
