@@ -67,6 +67,25 @@ def test_resume_still_equals_the_uninterrupted_run(problem, full, tmp_path):
     assert strip(resumed.history) == strip(full.history)
 
 
+VARIANTS = {"migrants every generation": {"migration_interval": 1}, "two elites": {"elite": 2},
+            "feasibility first": {"constraint_handling": "feasibility_first"}, "start point": {}}
+
+
+@pytest.mark.parametrize("stop_after", [1, 3])
+@pytest.mark.parametrize("variant", sorted(VARIANTS))
+def test_a_genuine_checkpoint_of_every_variant_resumes_exactly(problem, tmp_path, variant, stop_after):
+    """The verification must never refuse a genuine file: migrants, several elites, feasibility-first
+    and a start point all resume to the uninterrupted run, bit for bit."""
+    opts = {**OPTS, "generations": 4, "subpopulation": 5, **VARIANTS[variant]}
+    x0 = np.array([700.0]) if variant == "start point" else None
+    full = get_solver("ga", **opts).solve(problem, seed=3, x0=x0)
+    path = tmp_path / "c.npz"
+    get_solver("ga", **opts).solve(problem, seed=3, x0=x0, checkpoint=path, stop=StopRule(max_iterations=stop_after))
+    resumed = get_solver("ga", **opts).solve(problem, seed=3, x0=x0, checkpoint=path, resume=True)
+    assert resumed.x == full.x and resumed.f == full.f and resumed.constraints == full.constraints
+    assert resumed.evaluations.to_frame().equals(full.evaluations.to_frame())
+
+
 @pytest.mark.parametrize("row", ["best", "worst", "first"])
 @pytest.mark.parametrize("generation", [0, 1])
 def test_a_planted_objective_is_never_reported(problem, tmp_path, row, generation):

@@ -36,7 +36,7 @@ _MAX_MEMBERS = 64               # a checkpoint has a handful of arrays; more is 
 def source_hash(root=None) -> str:
     """SHA-256 over tuner's own ``*.py`` files (path and content, sorted by path): a checkpoint is
     replayed by the code's own deterministic steps, so only the code that wrote it can continue it.
-    Without ``root``, the installed package, hashed once per process (158 files, ~2 MB)."""
+    Without ``root``, the installed package, hashed once per process (~160 files, 1.2 MB: ~10 ms)."""
     return _own_source_hash() if root is None else _hash_tree(Path(root))
 
 

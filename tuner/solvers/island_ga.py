@@ -346,7 +346,7 @@ class IslandGA(Solver):
         the continuation, and no later saved point checks them) and every point an island's
         population still holds (elites and migrants of earlier generations). Any other saved value
         steered only which points came next, and those are the saved points, checked exactly above."""
-        rows = self._rows_to_verify(problem, islands, saved)
+        rows = self._rows_to_verify(islands, saved)
         ev = problem.evaluate(saved["X"][rows], backend=run.evaluator.backend)
         checks = [("objective", ev.F, saved["F"][rows]), ("failed", ev.failed, saved["failed"][rows])]
         checks += [(f"constraint {name}", ev.G[:, j], saved["G"][rows, j])
@@ -365,7 +365,7 @@ class IslandGA(Solver):
                 raise ckpt.corrupt(checkpoint, f"generation {gen + 1}'s point {i + 1} ({point}) re-evaluates to "
                                                f"{what} {float(new[k])!r}, the checkpoint says {float(old[k])!r}")
 
-    def _rows_to_verify(self, problem, islands, saved) -> np.ndarray:
+    def _rows_to_verify(self, islands, saved) -> np.ndarray:
         o = self.options
         scored = penalised(saved["F"], saved["G"], o) if o.constraint_handling == "penalty" else saved["F"]
         viol = np.where(saved["failed"], np.inf, np.sum(np.maximum(saved["G"], 0), axis=1))
