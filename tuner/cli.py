@@ -353,7 +353,7 @@ def _warm_start_json(path: Path):
     try:
         return json.loads(text)
     except json.JSONDecodeError as exc:      # its msg, lineno and colno say where, without json's "(char N)"
-        raise refuse(f"is not JSON: {exc.msg} at line {exc.lineno} column {exc.colno}",
+        raise refuse(f"is not JSON ({exc.msg}, line {exc.lineno} column {exc.colno})",
                      fix=f"correct line {exc.lineno} of it, or {_WS_FIX}") from None
     except RecursionError:
         raise refuse("is not a result.json (its JSON is nested too deeply to read)") from None
