@@ -153,6 +153,20 @@ def test_the_source_hash_changes_with_any_source_file(tmp_path):
     assert ckpt.source_hash(copy) != before
 
 
+def test_the_fingerprint_names_the_libraries_that_give_the_bits(problem, tmp_path):
+    """numpy, scipy and numba compute what a resume re-derives: another version is another run, named
+    as such rather than as a damaged file when the re-evaluation's last bits move."""
+    from importlib.metadata import version
+    fp = ckpt.fingerprint(problem, solver="ga", options=get_solver("ga").options, seed=1, x0=None)
+    assert fp["numpy, scipy, numba versions"] == [version(n) for n in ("numpy", "scipy", "numba")]
+    path = _partial(problem, tmp_path / "c.npz")
+    head = json.loads(_arrays(path)["header_json"].tobytes())
+    head["fingerprint"]["numpy, scipy, numba versions"][0] = "1.26.4"
+    _rewrite(path, header={"fingerprint": head["fingerprint"]})
+    with pytest.raises(TunerInputError, match="another run: numpy, scipy, numba versions"):
+        _resume(problem, path)
+
+
 def test_a_checkpoint_of_other_code_is_refused_with_a_clear_message(problem, tmp_path):
     path = _partial(problem, tmp_path / "c.npz")
     head = json.loads(_arrays(path)["header_json"].tobytes())

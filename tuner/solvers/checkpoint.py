@@ -83,11 +83,6 @@ def record_hash(rec) -> str:
 
 def fingerprint(problem, *, solver: str, options, seed, x0) -> dict:
     """What defines a run, as JSON-able parts; two runs with equal fingerprints are the same run."""
-    from importlib.metadata import PackageNotFoundError, version
-    try:
-        pymoo_version = version("pymoo")
-    except PackageNotFoundError:
-        pymoo_version = "unknown"
     from .. import _version
     get = lambda name, default=None: getattr(problem, name, default)     # duck-typed problems (EffectProblem)
     return {
@@ -107,8 +102,18 @@ def fingerprint(problem, *, solver: str, options, seed, x0) -> dict:
         "x0 (start point)": None if x0 is None else _jsonable(np.asarray(x0, dtype=float)),
         "tuner version": _version(),
         SOURCE_KEY: source_hash(),         # the version string never changed with the code; this does
-        "pymoo version": pymoo_version,
+        # the libraries whose arithmetic gives the bits a resume re-derives and re-evaluates
+        "pymoo version": _library_version("pymoo"),
+        "numpy, scipy, numba versions": [_library_version(n) for n in ("numpy", "scipy", "numba")],
     }
+
+
+def _library_version(name: str) -> str:
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        return version(name)
+    except PackageNotFoundError:
+        return "unknown"
 
 
 def differences(saved: dict, current: dict) -> list:
