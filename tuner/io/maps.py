@@ -34,11 +34,11 @@ from __future__ import annotations
 
 import difflib
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import RecordingError
+from .limits import check_rate, read_toml
 from .units import SI_UNITS, UnitProblem, si_factor
 
 __all__ = ["RecordingMap", "read_map", "as_map", "DELIMITERS"]
@@ -97,13 +97,7 @@ def read_map(path) -> RecordingMap:
     if not path.is_file():
         raise RecordingError("no such recording map.", source=source,
                              fix="give the path of a .toml map (see problems/examples/rig_map.toml).")
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as err:
-        raise RecordingError(f"is not valid TOML: {err}.", source=source,
-                             fix="correct the syntax at the line named.") from None
-    except UnicodeDecodeError:
-        raise RecordingError("is not UTF-8 text.", source=source, fix="save the map as UTF-8.") from None
+    data = read_toml(path, RecordingError, "recording map")
     for key, value in data.items():
         if key not in SECTIONS:
             _fail(source, key, "is not a section of a recording map.",
@@ -160,15 +154,22 @@ def read_map(path) -> RecordingMap:
             _fail(source, "read.encoding", f"unknown text encoding {encoding!r}.",
                   "use e.g. \"utf-8\", \"latin-1\" or \"cp1252\".")
     fs_hz = read.get("fs_hz")
-    fs_hz = None if fs_hz is None else _number(source, "read.fs_hz", fs_hz, positive=True)
+    fs_hz = None if fs_hz is None else _rate(source, "read.fs_hz", fs_hz)
     resample_hz = read.get("resample_hz")
-    resample_hz = None if resample_hz is None else _number(source, "read.resample_hz", resample_hz, positive=True)
+    resample_hz = None if resample_hz is None else _rate(source, "read.resample_hz", resample_hz)
     if fs_hz is not None and "time" in columns:
         _fail(source, "read.fs_hz", "is given together with columns.time; tuner cannot take both.",
               "keep the time column and delete fs_hz, or delete columns.time.")
     return RecordingMap(source=source, columns=columns, units=units, scale=scale, offset=offset, files=files,
                         delimiter=None if delimiter is None else DELIMITERS[delimiter], decimal=decimal,
                         encoding=encoding, fs_hz=fs_hz, resample_hz=resample_hz)
+
+
+def _rate(source, key, value) -> float:
+    """A rate [Hz] a rig can sample at: 1e7 Hz would resample to a MemoryError, 1e-5 Hz hang a simulation."""
+    value = _number(source, key, value, positive=True)
+    check_rate(value, key.split(".")[-1], RecordingError, source=source, where=f"key {key}")
+    return value
 
 
 def _text(source, key, value) -> str:

@@ -33,11 +33,12 @@ from __future__ import annotations
 
 import difflib
 import math
-import tomllib
 from dataclasses import MISSING, fields
 from pathlib import Path
 
 from ..errors import ProblemDefinitionError
+from ..io import limits
+from ..io.limits import read_toml
 from ..models.problem_models import model_names, model_spec
 from ..signals.weighting import KINDS as WEIGHTING_KINDS
 from ..units import to_si
@@ -90,6 +91,9 @@ class _Reader:
                           f"write {{ value = 1.0, unit = \"{si_unit}\" }}")
             unit = value.get("unit", si_unit)
             value = value["value"]
+        if isinstance(value, bool):      # TOML's true is Python's 1: it would pass as a number
+            self.fail(key, f"is {str(value).lower()}, not a number", f"write {key.split('.')[-1]} = 1.0 "
+                      f"(a number in {unit}, no true/false)")
         if isinstance(value, str):
             self.fail(key, f"is the text {value!r}, not a number", "remove the quotes")
         try:
@@ -284,20 +288,10 @@ def load_problem(path, records=None, recording_map=None) -> Problem:
         raise ProblemDefinitionError("no such problem file", source=str(path),
                                      fix="give the path to a .toml file, e.g. problems/c1c2_match.toml")
     try:
-        text = path.read_bytes().decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = path.read_bytes()[:exc.start].count(b"\n") + 1
-        raise ProblemDefinitionError(f"is not UTF-8 text (byte 0x{exc.object[exc.start]:02x} on line {line})",
-                                     source=str(path), where=f"line {line}",
-                                     fix="save the file as UTF-8 (e.g. iconv -f latin1 -t utf-8)") from None
+        data = read_toml(path, ProblemDefinitionError, "problem file")
     except OSError as exc:
         raise ProblemDefinitionError(f"cannot be read: {exc.strerror or exc}", source=str(path),
                                      fix="check the file's permissions, or give a readable copy") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ProblemDefinitionError(f"is not valid TOML: {exc}", source=str(path),
-                                     fix="correct the syntax at the line named") from None
     if RANGE_KEYS & set(data):
         return _range_problem(path, data, records, recording_map)
     return problem_from_dict(data, source=path, base_dir=path.parent, records=records, default_name=path.stem,
@@ -441,11 +435,30 @@ def _solver_table(reader, data) -> dict:
         except Exception:              # an optional backend that is not installed: checked when used
             continue
         opts = reader.options(f"solver.{key}", cls.options_type, value)
+        _population_caps(reader, key, opts)
         try:
             cls.options_type(**opts)
         except (TypeError, ValueError) as exc:
             reader.fail(f"solver.{key}", str(exc), "correct the option named")
     return table
+
+
+# options whose value is a number of individuals held at once: memory and evaluations per generation
+POPULATION_OPTIONS = ("islands", "subpopulation", "population")
+
+
+def _population_caps(reader, solver, opts) -> None:
+    """Refuse a population the solver would allocate before its first evaluation (islands = 1e9 is a
+    MemoryError in the seeding, long before any cost check of the run could say so)."""
+    fix = "give a population of tens to thousands (the budget is islands x subpopulation x generations)"
+    for k in POPULATION_OPTIONS:
+        if isinstance(opts.get(k), int):
+            limits.check_count(opts[k], "TUNER_MAX_POPULATION", k, ProblemDefinitionError, source=str(reader.path),
+                               where=f"key solver.{solver}.{k}", fix=fix)
+    if isinstance(opts.get("islands"), int) and isinstance(opts.get("subpopulation"), int):
+        limits.check_count(opts["islands"] * opts["subpopulation"], "TUNER_MAX_POPULATION",
+                           "islands x subpopulation", ProblemDefinitionError, source=str(reader.path),
+                           where=f"key solver.{solver}.islands", fix=fix)
 
 
 def _simulator_table(reader, data) -> dict:
@@ -456,6 +469,9 @@ def _simulator_table(reader, data) -> dict:
             reader.fail(f"simulator.{key}", why, f"{_suggest(key, physical.SIMULATOR)}give a value "
                         f"{physical.SIMULATOR[key].describe()}" if key in physical.SIMULATOR else
                         f"{_suggest(key, physical.SIMULATOR)}remove it; settings: {', '.join(physical.SIMULATOR)}")
+        if key == "max_step_s":      # 1e-12 s is 10^12 steps per simulated second: a hang, not a setting
+            limits.check_step(value, "max_step_s", ProblemDefinitionError, source=str(reader.path),
+                              where="key simulator.max_step_s")
     return dict(table)
 
 

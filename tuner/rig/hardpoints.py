@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import difflib
 import math
-import tomllib
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import TunerInputError
+from ..io.limits import check_step, read_toml
 from ..models import curve_table, scissor
 
 TOLERANCE_M = 1e-3        # hardpoints are CAD numbers read to a millimetre (002 Sec. 5.7: 5 mm markers)
@@ -76,13 +76,7 @@ def read_seat(path):
     from ..models.air_seat import PARAMETERS_BY_NAME, AirSeatSetup
 
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise TunerInputError(f"cannot read the seat file: {exc.strerror}", source=str(path),
-                              fix="give the path of an existing hardpoints TOML (see tuner/datasets/air_seat/seat.toml)") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise TunerInputError(f"not valid TOML: {exc}", source=str(path), fix="correct the TOML syntax") from None
+    data = _read(path)
     r = _Reader(path, data)
     for sec, value in data.items():
         if sec not in SECTIONS:
@@ -121,8 +115,20 @@ def read_seat(path):
 def rig_step_s(path) -> float:
     """The rig's fixed step [s] from the seat file's [rig] section (default 1 ms)."""
     path = Path(path)
-    r = _Reader(path, tomllib.loads(path.read_text(encoding="utf-8")))
-    return r.number("rig", "step_s", 0.001)
+    r = _Reader(path, _read(path))
+    step = r.number("rig", "step_s", 0.001)
+    # a step of 1e-12 s is 10^12 steps per simulated second: a hang, refused at its key
+    check_step(step, "step_s", TunerInputError, source=str(path), where="key rig.step_s")
+    return step
+
+
+def _read(path: Path) -> dict:
+    """The seat file parsed (a BOM allowed, its size and nesting bounded by tuner.io.limits)."""
+    try:
+        return read_toml(path, TunerInputError, "seat file")
+    except OSError as exc:
+        raise TunerInputError(f"cannot read the seat file: {exc.strerror}", source=str(path),
+                              fix="give the path of an existing hardpoints TOML (see tuner/datasets/air_seat/seat.toml)") from None
 
 
 def _curve(r: _Reader, key, **kw):
