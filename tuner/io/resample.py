@@ -1,11 +1,13 @@
 """Put the channels of several files (or rates) on one time base, with anti-aliasing, and say so."""
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 
 import numpy as np
 
 from ..errors import RecordingError
+from .limits import check_array
 
 __all__ = ["align", "resample_to"]
 
@@ -25,6 +27,21 @@ def _rate(time: np.ndarray) -> float:
     return 1.0 / float(np.median(np.diff(time)))
 
 
+def _price(parts, rates, target, rmap) -> None:
+    """Refuse a resampled signal beyond the memory limit before resample_poly allocates it: its length
+    is known, samples x target / rate (resample_hz = 1e7 on a minute is 6e8 samples, 4.5 GiB each)."""
+    for part, fs in zip(parts, rates):
+        for name, x in part["values"].items():
+            if name != "time":
+                ratio = Fraction(target / fs).limit_denominator(MAX_DENOMINATOR)   # as resample_to does
+                n = math.ceil(x.size * ratio.numerator / ratio.denominator)
+                check_array((n,), "float64", f"the resampled {name}", RecordingError, source=rmap.source if
+                            rmap.resample_hz else part["source"],
+                            where="key read.resample_hz" if rmap.resample_hz else None,
+                            fix=f"{x.size / fs:.6g} s at {target:g} Hz is too long: resample to a lower rate "
+                                "([read] resample_hz), or cut the recording into shorter files")
+
+
 def align(parts, axes, rmap):
     """({signal: values on one time base, 'time': time [s]}, a sentence on resampling or None)."""
     rates = [_rate(t) for t, _ in axes]
@@ -42,6 +59,7 @@ def align(parts, axes, rmap):
         out = {name: x for part in parts for name, x in part["values"].items() if name != "time"}
         out["time"] = axes[0][0]
         return out, None
+    _price(parts, rates, target, rmap)
     out, said = {}, []
     for part, (time, _), fs in zip(parts, axes, rates):
         for name, x in part["values"].items():

@@ -14,7 +14,8 @@ import numpy as np
 
 from ...errors import RecordingError
 
-__all__ = ["Table", "LinePlaces", "IndexPlaces", "reader_for", "EXTENSIONS", "vector"]
+__all__ = ["Table", "LinePlaces", "IndexPlaces", "reader_for", "EXTENSIONS", "vector", "check_vector_shape",
+           "check_vector_cost"]
 
 
 class LinePlaces:
@@ -76,14 +77,27 @@ def vector(name: str, value, source: str, word: str = "field") -> np.ndarray:
                 "V": "a struct"}.get(kind, f"of type {value.dtype}")
         raise RecordingError(f"is {what}, not a real numeric vector.", source=source, where=where,
                              fix=f"store {name} as a real double vector.")
-    if value.ndim == 0:
+    check_vector_shape(name, value.shape, source, word)
+    return value.reshape(-1).astype(float)
+
+
+def check_vector_shape(name: str, shape, source: str, word: str = "field") -> None:
+    """Refuse a shape that is not a vector; from metadata, so a 40000 x 40000 dataset is refused unread."""
+    where = f"{word} {name!r}"
+    if len(shape) == 0:
         raise RecordingError("is a single number, not a vector of samples.", source=source, where=where,
                              fix=f"store {name} with one value per sample.")
-    if sum(s != 1 for s in value.shape) > 1:
-        raise RecordingError(f"has shape {'x'.join(map(str, value.shape))}; a vector is needed "
+    if sum(s != 1 for s in shape) > 1:
+        raise RecordingError(f"has shape {'x'.join(map(str, shape))}; a vector is needed "
                              "(1-D, one row or one column).", source=source, where=where,
                              fix=f"store each signal as its own vector named {name}.")
-    return value.reshape(-1).astype(float)
+
+
+def check_vector_cost(name: str, shape, dtype_name: str, source: str, word: str = "field") -> None:
+    """A vector's shape, then its cost as float64 against tuner.io.limits, both before it is read."""
+    from ..limits import check_array
+    check_vector_shape(name, shape, source, word)
+    check_array(shape, dtype_name, f"{word} {name!r}", RecordingError, source=source)
 
 
 def _readers():
