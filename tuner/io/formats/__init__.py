@@ -15,7 +15,7 @@ import numpy as np
 from ...errors import RecordingError
 
 __all__ = ["Table", "LinePlaces", "IndexPlaces", "reader_for", "EXTENSIONS", "vector", "check_vector_shape",
-           "check_vector_cost"]
+           "check_vector_cost", "StatedRates"]
 
 
 class LinePlaces:
@@ -65,6 +65,23 @@ class Table:
     fs_hz: dict = field(default_factory=dict)   # name -> sampling rate the file states [Hz]
     meta: dict = field(default_factory=dict)
     top_level: list | None = None               # names matched without a map (None: all names)
+
+
+class StatedRates(dict):
+    """{channel: sampling rate [Hz]} filled as channels are loaded, each rate judged then (a stray
+    rate on a channel nobody uses is not the user's problem); ``bool()`` says whether the file
+    states rates at all, which is asked before any channel is loaded."""
+
+    def __init__(self, stated: dict, judge: Callable[[str, object], float]):
+        super().__init__()
+        self._stated, self._judge = stated, judge
+
+    def __bool__(self):
+        return bool(self._stated)
+
+    def note(self, name: str) -> None:
+        if name in self._stated and name not in self:
+            self[name] = self._judge(name, self._stated[name])
 
 
 def vector(name: str, value, source: str, word: str = "field") -> np.ndarray:

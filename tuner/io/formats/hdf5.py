@@ -14,7 +14,7 @@ import numpy as np
 
 from ...errors import RecordingError
 from ..limits import check_rate
-from . import IndexPlaces, Table, check_vector_cost, vector
+from . import IndexPlaces, StatedRates, Table, check_vector_cost, vector
 
 # h5py's answers to a damaged file: OSError mostly, and these from deeper in its object layer
 H5_ERRORS = (OSError, RuntimeError, KeyError, ValueError, TypeError)
@@ -73,13 +73,12 @@ def hdf5_table(file, source, word="dataset") -> Table:
     if not shapes:
         raise RecordingError("holds no numeric datasets.", source=source,
                              fix="store each signal as a numeric vector dataset (time, base_acc, seat_acc, travel).")
-    # A rate is judged only for the datasets tuner uses: a stray attribute elsewhere is not the user's problem.
-    rates = _LazyRates(stated, source, word)
+    rates = StatedRates(stated, lambda name, value: _rate(value, name, source, word))
 
     def load(name):
         shape, dtype = shapes[name]
         check_vector_cost(name, shape, dtype, source, word)
-        rates.judge(name)
+        rates.note(name)
         try:
             with h5py.File(file, "r") as h5:
                 values = h5[name][()]
@@ -90,21 +89,6 @@ def hdf5_table(file, source, word="dataset") -> Table:
 
     return Table(names=list(shapes), load=load, places=IndexPlaces(word), kind=word, units=units, fs_hz=rates,
                  meta={"format": "hdf5"})
-
-
-class _LazyRates(dict):
-    """{dataset: rate [Hz]} whose values are judged when a dataset is loaded (before any use)."""
-
-    def __init__(self, stated, source, word):
-        super().__init__()
-        self._stated, self._source, self._word = stated, source, word
-
-    def __bool__(self):              # "does the file state rates at all?" is asked before any load
-        return bool(self._stated)
-
-    def judge(self, name):
-        if name in self._stated and name not in self:
-            self[name] = _rate(self._stated[name], name, self._source, self._word)
 
 
 def read(file, source, rmap, wanted=None) -> Table:

@@ -3,34 +3,67 @@
 The channel's ``unit_string`` property is its unit, and its waveform timing (``wf_increment``
 [s]) its sampling rate, so a TDMS file needs no time channel. Without a map a channel is
 matched by ``group/channel`` or by its channel name alone.
+
+Listing reads the segments' metadata only (``TdmsFile.read_metadata``): names, properties and
+each channel's length. A channel's data is read when tuner loads it, after its length was priced
+(tuner.io.limits), from the file opened for streaming, so the other channels are never read.
 """
 from __future__ import annotations
 
 from ...errors import RecordingError
-from . import IndexPlaces, Table, vector
+from ..limits import check_rate
+from . import IndexPlaces, StatedRates, Table, check_vector_cost, vector
+
+_RE_EXPORT = "re-export it from the logger, or export CSV."
+
+
+def _damaged(err, source, where=None):
+    # npTDMS raises ValueError, KeyError, struct.error, EOFError... on damaged files
+    return RecordingError(f"is not a readable TDMS file ({type(err).__name__}: {err}).", source=source, where=where,
+                          fix=_RE_EXPORT)
+
+
+def _rate(increment, name, source) -> float:
+    try:
+        fs = 1.0 / float(increment)
+    except (TypeError, ValueError, ZeroDivisionError, OverflowError):
+        raise RecordingError(f"its wf_increment is {increment!r}, not a step in seconds.", source=source,
+                             where=f"channel {name!r}", fix=_RE_EXPORT) from None
+    check_rate(fs, f"its rate 1/wf_increment ({float(increment):g} s)", RecordingError, source=source,
+               where=f"channel {name!r}")
+    return fs
 
 
 def read(file, source, rmap, wanted=None) -> Table:
     from nptdms import TdmsFile
 
     try:
-        tdms = TdmsFile.read(file)
-    except Exception as err:  # npTDMS raises ValueError, KeyError, struct.error on damaged files
-        raise RecordingError(f"is not a readable TDMS file ({type(err).__name__}: {err}).", source=source,
-                             fix="re-export it from the logger, or export CSV.") from err
-    arrays, units, rates = {}, {}, {}
-    for group in tdms.groups():
-        for channel in group.channels():
-            name = f"{group.name}/{channel.name}"
-            arrays[name] = channel[:]
-            props = channel.properties
-            if props.get("unit_string"):
-                units[name] = str(props["unit_string"])
-            increment = props.get("wf_increment")
-            if increment:
-                rates[name] = 1.0 / float(increment)
-    if not arrays:
+        meta = TdmsFile.read_metadata(file)
+        channels = {}
+        for group in meta.groups():
+            for channel in group.channels():
+                channels[f"{group.name}/{channel.name}"] = (group.name, channel.name, len(channel),
+                                                            getattr(channel.dtype, "name", str(channel.dtype)),
+                                                            dict(channel.properties))
+    except Exception as err:
+        raise _damaged(err, source) from err
+    if not channels:
         raise RecordingError("holds no channels.", source=source, fix="check that the logger wrote data.")
-    return Table(names=list(arrays), load=lambda n: vector(n, arrays[n], source, "channel"),
-                 places=IndexPlaces("channel"), kind="channel", units=units, fs_hz=rates,
-                 meta={"format": "tdms"})
+    units = {n: str(c[4]["unit_string"]) for n, c in channels.items() if c[4].get("unit_string")}
+    # a rate is judged when its channel is loaded: a stray property elsewhere is not the user's problem
+    rates = StatedRates({n: c[4]["wf_increment"] for n, c in channels.items() if c[4].get("wf_increment")},
+                        lambda name, increment: _rate(increment, name, source))
+
+    def load(name):
+        group, channel, length, dtype, _ = channels[name]
+        check_vector_cost(name, (length,), dtype, source, "channel")
+        rates.note(name)
+        try:
+            with TdmsFile.open(file) as tdms:
+                values = tdms[group][channel][:]
+        except Exception as err:
+            raise _damaged(err, source, f"channel {name!r}") from err
+        return vector(name, values, source, "channel")
+
+    return Table(names=list(channels), load=load, places=IndexPlaces("channel"), kind="channel", units=units,
+                 fs_hz=rates, meta={"format": "tdms"})
