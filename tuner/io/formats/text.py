@@ -18,6 +18,7 @@ import re
 import numpy as np
 
 from ...errors import RecordingError
+from ..limits import check_bytes, check_count, human, setting
 from ..units import split_header_unit
 from . import LinePlaces, Table
 
@@ -26,6 +27,11 @@ _SEP_NAMES = {",": "','", ";": "';'", "\t": "tab", "|": "'|'", r"\s+": "whitespa
 _DECIMAL_COMMA = re.compile(r"^\s*[+-]?\d*,\d+([eE][+-]?\d+)?\s*$")
 HEADER_SEARCH_LINES = 200
 KNOWN = ("time", "base_acc", "seat_acc", "travel")
+# Reading holds the text, its lines and every cell as a Python string before numbers: measured 15
+# bytes of memory per byte of a CSV of 17-digit floats (tracemalloc), more for short cells.
+MEMORY_PER_TEXT_BYTE = 20
+_EOL = re.compile(rb"\r\n|\r|\n")
+_CHUNK = 1 << 16
 
 
 def _split(line: str, sep: str) -> list[str]:
@@ -74,7 +80,38 @@ def _guess_separator(header: str) -> str:
     return best if counts[best] else ","
 
 
+def _price(file, source) -> None:
+    """The file's size and the first lines' lengths judged before the file is read whole: a header
+    of 10^7 columns is refused after reading 1 MiB of it, not after 1.4 GB of Python strings."""
+    size = file.stat().st_size
+    check_bytes(size * MEMORY_PER_TEXT_BYTE, f"reading a text file of {human(size)} (about {MEMORY_PER_TEXT_BYTE} "
+                "bytes of memory per byte of text)", RecordingError, source=source,
+                fix="cut the recording into shorter files, or export it as HDF5, MAT or NPZ (read as binary)")
+    limit = setting("TUNER_MAX_LINE_BYTES")
+    line, length = 1, 0
+    with open(file, "rb") as f:
+        while line <= HEADER_SEARCH_LINES + 1:
+            chunk = f.read(_CHUNK)
+            if not chunk:
+                return
+            start = 0
+            for m in _EOL.finditer(chunk):
+                _line_fits(length + m.start() - start, line, limit, source)
+                line, length, start = line + 1, 0, m.end()
+            length += len(chunk) - start
+            _line_fits(length, line, limit, source)
+
+
+def _line_fits(length, line, limit, source) -> None:
+    if length > limit:
+        raise RecordingError(f"this line is longer than {human(limit)} (TUNER_MAX_LINE_BYTES): no header or row of "
+                             "a recording is; the file is not delimited text, or its line ends were lost.",
+                             source=source, where=f"line {line}",
+                             fix="export the recording with one row per line (or raise TUNER_MAX_LINE_BYTES).")
+
+
 def read(file, source, rmap, wanted=None) -> Table:
+    _price(file, source)
     raw = file.read_bytes()
     if b"\x00" in raw[:8192]:
         what = "a zip archive (an Excel .xlsx?)" if raw[:2] == b"PK" else "binary data"
@@ -109,6 +146,8 @@ def read(file, source, rmap, wanted=None) -> Table:
     header_line = i + 1
     where = f"line {header_line}"
     names = _split(lines[i], sep)
+    check_count(len(names), "TUNER_MAX_COLUMNS", "the number of columns", RecordingError, source=source, where=where,
+                fix="export only the channels tuner needs (time, base_acc, seat_acc, travel)")
     if all(_is_number(n.replace(",", ".")) for n in names if n) and any(names):
         raise RecordingError("this line holds numbers, not column names: the header row is missing.",
                              source=source, where=where,
@@ -132,6 +171,10 @@ def read(file, source, rmap, wanted=None) -> Table:
                                  fix="move the comment above the header, or delete it.")
         data.append(line)
         line_numbers.append(j + 1)
+    limit = setting("TUNER_MAX_LINE_BYTES")
+    for k, line in enumerate(data):
+        if len(line) > limit:
+            _line_fits(len(line), line_numbers[k], limit, source)
     quoted = any('"' in s for s in data)
     width = len(names)
     _check_widths(data, line_numbers, sep, quoted, width, header_line, source)

@@ -6,16 +6,26 @@ unit. Measured FRFs (function type 4 and others) are read by :func:`read_frfs`, 
 """
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from ...errors import RecordingError
-from . import IndexPlaces, Table, vector
+from ..limits import check_bytes, check_rate, human
+from . import IndexPlaces, StatedRates, Table, vector
 
 TIME_RESPONSE = 1
+# pyuff reads and parses the whole file at once: measured 17 bytes of memory per byte of an ASCII
+# UFF58 (tracemalloc), so the file's size is its cost, judged before pyuff starts.
+MEMORY_PER_FILE_BYTE = 20
 
 
 def _sets(file, source):
     import pyuff
+    size = os.path.getsize(file)
+    check_bytes(size * MEMORY_PER_FILE_BYTE, f"reading a UFF file of {human(size)} (about {MEMORY_PER_FILE_BYTE} "
+                "bytes of memory per byte)", RecordingError, source=source,
+                fix="export the time histories as HDF5, MAT or NPZ, or cut them into shorter files")
     try:
         sets = pyuff.UFF(str(file)).read_sets()
     except Exception as err:  # pyuff raises bare Exception on files it cannot parse
@@ -41,15 +51,32 @@ def read(file, source, rmap, wanted=None) -> Table:
         if unit:
             units[name] = unit
         if s.get("abscissa_spacing", 1) and s.get("abscissa_inc"):
-            rates[name] = 1.0 / float(s["abscissa_inc"])
+            rates[name] = s["abscissa_inc"]
     if not arrays:
         said = f" ({other} type-58 sets are FRFs or spectra, not time responses)" if other else ""
         raise RecordingError(f"holds no type-58 time responses{said}.", source=source,
                              fix="export the time histories (function type 1); read FRFs with "
                                  "tuner.io.formats.uff58.read_frfs.")
-    return Table(names=list(arrays), load=lambda n: vector(n, arrays[n], source, "channel"),
-                 places=IndexPlaces("channel"), kind="channel", units=units, fs_hz=rates,
-                 meta={"format": "uff58"})
+    rates = StatedRates(rates, lambda name, inc: _rate(inc, name, source))
+
+    def load(name):
+        rates.note(name)
+        return vector(name, arrays[name], source, "channel")
+
+    return Table(names=list(arrays), load=load, places=IndexPlaces("channel"), kind="channel", units=units,
+                 fs_hz=rates, meta={"format": "uff58"})
+
+
+def _rate(increment, name, source) -> float:
+    """1 / the abscissa increment [s], in the range a rig samples at, or a refusal naming the set."""
+    try:
+        fs = 1.0 / float(increment)
+    except (TypeError, ValueError, ZeroDivisionError, OverflowError):
+        raise RecordingError(f"its abscissa increment is {increment!r}, not a step in seconds.", source=source,
+                             where=f"channel {name!r}", fix="re-export it as UFF dataset 58 with the time step.") from None
+    check_rate(fs, f"its rate 1/abscissa increment ({float(increment):g} s)", RecordingError, source=source,
+               where=f"channel {name!r}")
+    return fs
 
 
 def read_frfs(path) -> dict:
