@@ -467,3 +467,12 @@ def test_uff_file_is_priced_before_pyuff_reads_it(tmp_path, monkeypatch):
     _forbid(monkeypatch, pyuff.UFF, "read_sets", "pyuff's reader")
     with pytest.raises(RecordingError, match=r"needs 3.82 MiB for reading a UFF file of 195 KiB"):
         load_recording(path)
+
+
+def test_range_problem_with_byte_order_mark(tmp_path):
+    src = ROOT / "problems" / "range"
+    shutil.copytree(src, tmp_path / "range")
+    shutil.copytree(ROOT / "problems" / "data", tmp_path / "data")
+    prob = next((tmp_path / "range").glob("*.toml"))
+    prob.write_bytes(b"\xef\xbb\xbf" + prob.read_bytes())
+    assert load_problem(prob).name

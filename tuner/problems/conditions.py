@@ -22,7 +22,6 @@ objectives ``evaluate`` returns F of shape (N, n_objectives) (for ``solver = "ns
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 
@@ -323,11 +322,8 @@ def load_range_problem(path, records=None) -> RangeProblem:
     if not path.is_file():
         raise TunerInputError("no such range problem file", source=str(path),
                               fix="give the path to a .toml file, e.g. problems/range/range_comfort_travel.toml")
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise TunerInputError(f"is not valid UTF-8 TOML: {exc}", source=str(path),
-                              fix="correct the syntax at the line named") from None
+    from ..io.limits import read_toml
+    data = read_toml(path, TunerInputError, "range problem file")     # a BOM allowed, size and depth bounded
     if "objective" in data:
         reader.fail("objective", "a range problem lists its objectives as [[objectives]]",
                     "rename [objective] to [[objectives]] (one block per objective)")
