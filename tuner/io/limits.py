@@ -13,7 +13,7 @@ memory per array       2 GiB (float64)         ``TUNER_MAX_BYTES`` (bytes; ``500
 text line length       1 MiB                   ``TUNER_MAX_LINE_BYTES``
 text columns           10000                   ``TUNER_MAX_COLUMNS``
 TOML nesting depth     32                      ``TUNER_MAX_TOML_DEPTH``
-TOML file size         8 MiB                   ``TUNER_MAX_TOML_BYTES``
+TOML file size         1 MiB                   ``TUNER_MAX_TOML_BYTES``
 GA population          100000 per generation   ``TUNER_MAX_POPULATION``
 =====================  ======================  =========================================================
 
@@ -36,7 +36,7 @@ __all__ = ["max_bytes", "check_array", "check_bytes", "check_rate", "check_step"
 FLOAT_BYTES = 8                       # tuner holds every signal as float64
 GiB = 1 << 30
 _DEFAULTS = {"TUNER_MAX_BYTES": 2 * GiB, "TUNER_MAX_LINE_BYTES": 1 << 20, "TUNER_MAX_COLUMNS": 10_000,
-             "TUNER_MAX_TOML_DEPTH": 32, "TUNER_MAX_TOML_BYTES": 8 << 20, "TUNER_MAX_POPULATION": 100_000}
+             "TUNER_MAX_TOML_DEPTH": 32, "TUNER_MAX_TOML_BYTES": 1 << 20, "TUNER_MAX_POPULATION": 100_000}
 # A rig recording below 1 Hz holds no seat vibration (ISO 2631 starts at 0.5 Hz as a band edge, and
 # needs several samples per period); above 1 MHz no accelerometer rig samples. Outside: a typo.
 RATE_RANGE_HZ = (1.0, 1e6)
@@ -172,6 +172,8 @@ def read_toml(path, error=TunerInputError, what: str = "TOML file") -> dict:
         raise error(f"is not valid TOML: {exc}.", source=source, fix="correct the syntax at the line named") from None
     except RecursionError:
         raise error(deep, source=source, fix="flatten the nested arrays or tables") from None
+    except ValueError as exc:      # e.g. an integer of more than 4300 digits (Python's int conversion limit)
+        raise error(f"is not valid TOML: {exc}.", source=source, fix="correct the value; numbers have a few digits") from None
     if _depth(data) > depth_limit:
         raise error(deep, source=source, fix="flatten the nested arrays or tables")
     return data

@@ -136,7 +136,7 @@ def read_map(path) -> RecordingMap:
             _fail(source, f"read.{key}", "is not a [read] setting.",
                   f"{_suggest(key, READ_KEYS)}settings: {', '.join(READ_KEYS)}.")
     delimiter = read.get("delimiter")
-    if delimiter is not None and delimiter not in DELIMITERS:
+    if delimiter is not None and (not isinstance(delimiter, str) or delimiter not in DELIMITERS):
         _fail(source, "read.delimiter", f"unknown delimiter {delimiter!r}.",
               f"use one of {', '.join(repr(d) for d in DELIMITERS if d != chr(9))}.")
     decimal = read.get("decimal")

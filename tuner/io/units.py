@@ -52,6 +52,9 @@ def _pint_text(unit: str, quantity: str) -> tuple[float, str]:
     return 1.0, text
 
 
+MAX_UNIT_CHARS = 64
+
+
 @lru_cache(maxsize=256)
 def si_factor(unit: str, signal: str) -> float:
     """value_SI = value * factor for ``unit`` of tuner signal ``signal`` (pint does the arithmetic).
@@ -60,13 +63,19 @@ def si_factor(unit: str, signal: str) -> float:
     """
     import pint
 
+    import tokenize
+
     quantity = QUANTITIES[signal]
+    if len(unit) > MAX_UNIT_CHARS:      # a damaged file's property, not a unit: pint would parse it all
+        raise UnitProblem(f"unknown unit {unit[:40]!r}... ({len(unit)} characters); {quantity} units are e.g. "
+                          f"{_EXAMPLES[quantity]}")
     ureg = _registry()
     try:
         scale, text = _pint_text(unit, quantity)
         q = ureg.Quantity(scale, text)
     except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError, AttributeError,
-            TypeError, ValueError, AssertionError) as err:
+            TypeError, ValueError, AssertionError, tokenize.TokenError, SyntaxError, IndexError, KeyError) as err:
+        # pint parses with Python's tokenizer: an unclosed bracket in a damaged file's unit is a TokenError
         raise UnitProblem(f"unknown unit {unit!r} ({type(err).__name__}); {quantity} units are e.g. "
                           f"{_EXAMPLES[quantity]}") from None
     try:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import zipfile
+import zlib
 
 import numpy as np
 
@@ -18,7 +19,7 @@ from . import IndexPlaces, Table, check_vector_shape, vector
 _HOW = "write it with np.savez(path, time=..., base_acc=..., seat_acc=...)."
 # zipfile's and numpy's answers to a damaged archive or member
 _DAMAGED = (zipfile.BadZipFile, zipfile.LargeZipFile, OSError, EOFError, ValueError, KeyError, NotImplementedError,
-            RuntimeError, OverflowError, SyntaxError, TypeError)
+            RuntimeError, OverflowError, SyntaxError, TypeError, zlib.error)
 
 
 def _members(file, source) -> dict:
