@@ -280,25 +280,29 @@ def _npz_with_bomb(path, bomb_name="junk", n_bomb=12_500_000):
     return path
 
 
-def _forbid_npy_read(monkeypatch, big_shape):
-    """numpy's .npy reader, failing the test when asked for the array of ``big_shape``."""
-    original = np.lib.format.read_array
+def _forbid_npy_read(monkeypatch, big_shape) -> list:
+    """numpy's .npy reader, failing the test when asked for the array of ``big_shape``; the shapes
+    it was asked for are also recorded (a reader that catches every exception would hide the failure)."""
+    original, asked = np.lib.format.read_array, []
 
     def read_array(fp, *args, **kwargs):
         version = np.lib.format.read_magic(fp)
         reader = np.lib.format.read_array_header_1_0 if version == (1, 0) else np.lib.format.read_array_header_2_0
-        assert reader(fp)[0] != big_shape, "the big member was read: the cost was paid before it was judged"
+        asked.append(reader(fp)[0])
+        assert asked[-1] != big_shape, "the big member was read: the cost was paid before it was judged"
         fp.seek(0)
         return original(fp, *args, **kwargs)
     monkeypatch.setattr(np.lib.format, "read_array", read_array)
+    return asked
 
 
 def test_npz_unnamed_bomb_is_never_read(tmp_path, monkeypatch):
     path = _npz_with_bomb(tmp_path / "rec.npz")
     assert path.stat().st_size < 1_000_000
-    _forbid_npy_read(monkeypatch, (12_500_000,))
+    asked = _forbid_npy_read(monkeypatch, (12_500_000,))
     rec = load_recording(path, require="seat_acc")
     np.testing.assert_array_equal(rec.base_acc, BASE)
+    assert (12_500_000,) not in asked, asked
 
 
 def test_npz_bomb_is_refused_from_its_header(tmp_path, monkeypatch):
