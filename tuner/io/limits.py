@@ -9,7 +9,9 @@ the fix, as the caller's ``TunerInputError`` subclass, so the CLI prints one mes
 =====================  ======================  =========================================================
 limit                  default                 environment variable
 =====================  ======================  =========================================================
-memory per array       2 GiB (float64)         ``TUNER_MAX_BYTES`` (bytes; ``500MB``, ``4GiB`` accepted)
+memory per array       2 GiB (float64)         ``TUNER_MAX_BYTES`` (bytes; ``500MB``, ``4GiB`` accepted);
+                                               also a resampled signal, and a text or UFF file at 20
+                                               bytes of memory per byte of file (about 100 MB of CSV)
 text line length       1 MiB                   ``TUNER_MAX_LINE_BYTES``
 text columns           10000                   ``TUNER_MAX_COLUMNS``
 TOML nesting depth     32                      ``TUNER_MAX_TOML_DEPTH``
@@ -30,7 +32,7 @@ import tomllib
 
 from ..errors import TunerInputError
 
-__all__ = ["max_bytes", "check_array", "check_bytes", "check_rate", "check_step", "check_count",
+__all__ = ["max_bytes", "setting", "check_array", "check_bytes", "check_rate", "check_step", "check_count",
            "read_toml", "human", "RATE_RANGE_HZ", "STEP_RANGE_S", "FLOAT_BYTES"]
 
 FLOAT_BYTES = 8                       # tuner holds every signal as float64

@@ -34,6 +34,12 @@ present (a misspelt name gets "did you mean ...?", a misspelt optional one a ``U
 every cell is a number and finite; at least 2 samples; ``time`` strictly increasing and uniform
 (``TIME_JITTER_TOL``); ``min_fs_hz``, ``min_duration_s``; accelerations not constant; and with
 ``check_units=True`` the plausibility of the units (:mod:`tuner.io.plausible`).
+
+Costs, before they are paid (:mod:`tuner.io.limits`): a binary reader lists a file's channels from
+its metadata and reads a channel only when it is one of the signals, after its size (from the file's
+shapes, headers or lengths) was judged against ``TUNER_MAX_BYTES`` (2 GiB of float64 by default);
+text and UFF files are priced by their size, text lines and columns are bounded before the file is
+read whole, resampled lengths are priced before resampling, and stated rates must lie in 1 Hz to 1 MHz.
 """
 from __future__ import annotations
 
