@@ -480,3 +480,14 @@ def test_range_problem_with_byte_order_mark(tmp_path):
     prob = next((tmp_path / "range").glob("*.toml"))
     prob.write_bytes(b"\xef\xbb\xbf" + prob.read_bytes())
     assert load_problem(prob).name
+
+
+def test_cli_prints_a_refused_cost_and_exits_2(tmp_path, monkeypatch):
+    path = _h5_recording(tmp_path / "rec.h5")
+    rmap = tmp_path / "map.toml"
+    rmap.write_text('[columns]\ntime = "time"\nbase_acc = "junk/long"\n')
+    code, _, stderr = run(["metrics", path, "--map", rmap])
+    assert_refused(code, stderr, path, "2.24 GiB", "TUNER_MAX_BYTES")
+    monkeypatch.setenv("TUNER_MAX_BYTES", "a lot")
+    code, _, stderr = run(["metrics", path])
+    assert_refused(code, stderr, "TUNER_MAX_BYTES")
