@@ -204,13 +204,11 @@ def _huge(data: bytes, rng):
     if not places:
         return _flip(data, rng)
     out = bytearray(data)
-    chosen = [places[int(k)] for k in rng.integers(0, len(places), int(rng.integers(1, 4)))]
+    chosen = sorted({places[int(k)] for k in rng.integers(0, len(places), int(rng.integers(1, 4)))}, reverse=True)
     value = HUGE[int(rng.integers(0, len(HUGE)))]
-    for i, size, order in chosen:
+    for i, size, order in chosen:                  # from the end: a longer text shifts only what follows
         if order == "text":
-            out[i:i + len(str(N))] = str(value).encode()[:len(str(N))] if rng.random() < 0.5 else b"9" * len(str(N))
-            if rng.random() < 0.5:
-                out[i:i + len(str(N))] = str(value).encode()
+            out[i:i + len(str(N))] = str(value).encode()
         else:
             out[i:i + size] = (value % (1 << (8 * size))).to_bytes(size, order)
     return bytes(out), f"huge {value} at {[c[0] for c in chosen]}"
@@ -384,9 +382,6 @@ def _read(kind: str, path: Path, folder: Path):
         _valid_recording(load_recording(path))
 
 
-LAST = [""]
-
-
 class _Hang(Exception):
     pass
 
@@ -395,25 +390,24 @@ def _alarm(signum, frame):
     raise _Hang(f"took more than {SECONDS_PER_INPUT} s")
 
 
-def _outcome(kind, path, folder) -> str | None:
-    """None when the property holds for this input, else what went wrong."""
-    LAST[0] = "ACCEPTED"
+def _outcome(kind, path, folder) -> tuple[str | None, bool]:
+    """(what went wrong or None when the property holds, whether the input was read as valid)."""
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             _read(kind, path, folder)
     except TunerInputError as err:
         message = str(err)
-        LAST[0] = message
         if str(folder) not in message:
-            return f"the message names no file of the input: {message[:300]}"
+            return f"the message names no file of the input: {message[:300]}", False
         if "Traceback" in message:
-            return f"a traceback in the message: {message[:300]}"
+            return f"a traceback in the message: {message[:300]}", False
+        return None, False
     except _Hang as err:
-        return str(err)
+        return str(err), False
     except Exception as err:  # the property: anything else is a finding
-        return f"{type(err).__name__}: {str(err)[:300]}"
-    return None
+        return f"{type(err).__name__}: {str(err)[:300]}", False
+    return None, True
 
 
 def _folder_for(kind, folder: Path, originals):
@@ -451,12 +445,12 @@ def test_generated_inputs_give_a_result_or_one_message(kind, originals, tmp_path
             path.write_bytes(data)
             signal.alarm(SECONDS_PER_INPUT)
             try:
-                outcome = _outcome(kind, path, folder)
+                finding, read = _outcome(kind, path, folder)
             finally:
                 signal.alarm(0)
-            if outcome:
-                findings.append(f"{kind} #{i} ({how}): {outcome}")
-            accepted += outcome is None and LAST[0] == "ACCEPTED"
+            if finding:
+                findings.append(f"{kind} #{i} ({how}): {finding}")
+            accepted += read
     finally:
         signal.signal(signal.SIGALRM, previous)
     assert not findings, f"{len(findings)} of {COUNTS[kind]} inputs:\n" + "\n".join(findings[:15])

@@ -7,6 +7,7 @@ deflated zeros is 1 GB of float64, and numpy allocates the whole array before it
 from __future__ import annotations
 
 import math
+import tokenize
 import zipfile
 import zlib
 
@@ -17,9 +18,10 @@ from ..limits import check_array, human
 from . import IndexPlaces, Table, check_vector_shape, vector
 
 _HOW = "write it with np.savez(path, time=..., base_acc=..., seat_acc=...)."
-# zipfile's and numpy's answers to a damaged archive or member
+# zipfile's, zlib's and numpy's answers to a damaged archive or member (numpy parses a .npy header
+# with Python's tokenizer and ast: a damaged one is a TokenError or SyntaxError)
 _DAMAGED = (zipfile.BadZipFile, zipfile.LargeZipFile, OSError, EOFError, ValueError, KeyError, NotImplementedError,
-            RuntimeError, OverflowError, SyntaxError, TypeError, zlib.error)
+            RuntimeError, OverflowError, SyntaxError, TypeError, zlib.error, tokenize.TokenError)
 
 
 def _members(file, source) -> dict:
