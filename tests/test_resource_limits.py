@@ -491,3 +491,28 @@ def test_cli_prints_a_refused_cost_and_exits_2(tmp_path, monkeypatch):
     monkeypatch.setenv("TUNER_MAX_BYTES", "a lot")
     code, _, stderr = run(["metrics", path])
     assert_refused(code, stderr, "TUNER_MAX_BYTES")
+
+
+def test_mat_damaged_data_type_is_refused_not_a_crash(tmp_path):
+    """A MAT v5 element whose data type is damaged (50; the types end at 18) crashed scipy's compiled
+    reader with a segmentation fault: the element tree is checked first. In a subprocess, so the old
+    code's crash fails this test rather than ending the test run."""
+    import struct
+    import subprocess
+    import sys
+
+    import scipy.io
+    path = tmp_path / "rec.mat"
+    scipy.io.savemat(path, {"time": np.arange(N) / FS, "base_acc": BASE, "seat_acc": SEAT})
+    data = bytearray(path.read_bytes())
+    tag = struct.pack("<II", 9, N * 8)                 # seat_acc's real part: miDOUBLE, N doubles
+    at = data.rfind(tag)
+    data[at:at + 4] = struct.pack("<I", 50)
+    path.write_bytes(bytes(data))
+    code = ("import sys; from tuner.io import load_recording\n"
+            "try:\n    load_recording(sys.argv[1], require='seat_acc')\n"
+            "except Exception as err:\n    print(type(err).__name__, err)\n")
+    done = subprocess.run([sys.executable, "-c", code, str(path)], capture_output=True, text=True, timeout=120,
+                          env={**__import__("os").environ, "PYTHONPATH": str(ROOT)})
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.startswith("RecordingError") and "field 'seat_acc'" in done.stdout, done.stdout

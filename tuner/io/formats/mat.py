@@ -25,12 +25,20 @@ _NUMERIC = {"double", "single", "int8", "uint8", "int16", "uint16", "int32", "ui
 _MI_MATRIX, _MI_COMPRESSED = 14, 15
 
 
+class _Element:
+    """Where a top-level v5 variable lies: its tag's position and byte count, compressed or not,
+    and the size it declares once inflated."""
+
+    def __init__(self, pos, nbytes, compressed, size, endian):
+        self.pos, self.nbytes, self.compressed, self.size, self.endian = pos, nbytes, compressed, size, endian
+
+
 def _declared_sizes(file) -> dict:
-    """{variable: bytes its v5 element holds once decompressed}, from the element tags alone.
+    """{variable: _Element} of a v5 file, from the element tags alone ({} for v4).
 
     A compressed element (miCOMPRESSED) starts, once inflated, with the miMATRIX tag that states
-    the variable's full size; only those first bytes are inflated. Best effort: a file this scan
-    cannot follow gives what it found, and scipy judges the rest."""
+    the variable's full size; only those first bytes are inflated. A file this scan cannot follow
+    gives what it found; a variable not found is refused when it is loaded."""
     sizes = {}
     with open(file, "rb") as f:
         head = f.read(128)
@@ -49,16 +57,52 @@ def _declared_sizes(file) -> dict:
                 continue
             if mdtype == _MI_COMPRESSED:
                 inner = zlib.decompressobj().decompress(f.read(min(nbytes, 4096)), 512)
-                pos += 8 + nbytes
+                step = 8 + nbytes
             elif mdtype == _MI_MATRIX:
                 inner = tag + f.read(min(nbytes, 512))
-                pos += 8 + nbytes + (-nbytes % 8)
+                step = 8 + nbytes + (-nbytes % 8)
             else:
                 return sizes
             name, size = _matrix_name_and_size(inner, endian)
             if name is None:
                 return sizes
-            sizes[name] = size
+            sizes[name] = _Element(pos, nbytes, mdtype == _MI_COMPRESSED, size, endian)
+            pos += step
+
+
+# MAT v5 data types (miINT8 ... miUTF32); scipy's compiled reader indexes a table by the type, so
+# a damaged type (50, say) is a segmentation fault there, not an exception: checked here first
+_MI_TYPES = {1, 2, 3, 4, 5, 6, 7, 9, 12, 13, 14, 16, 17, 18}
+
+
+def _element_bytes(file, element) -> bytes:
+    """The variable's miMATRIX element, inflated if compressed (its declared size was judged)."""
+    with open(file, "rb") as f:
+        f.seek(element.pos)
+        raw = f.read(8 + element.nbytes)
+    if not element.compressed:
+        return raw
+    return zlib.decompressobj().decompress(raw[8:], min(element.size, max_bytes()) + 8)
+
+
+def _well_formed(data: bytes, endian: str) -> bool:
+    """Every tag in the element tree has a known type and fits inside its parent."""
+    todo = [(0, len(data))]
+    while todo:
+        pos, end = todo.pop()
+        while pos + 8 <= end:
+            mdtype, nbytes = struct.unpack(endian + "II", data[pos:pos + 8])
+            if mdtype >> 16:                                  # small element: type and <= 4 bytes in the tag
+                if (mdtype & 0xFFFF) not in _MI_TYPES - {_MI_MATRIX} or mdtype >> 16 > 4:
+                    return False
+                pos += 8
+                continue
+            if mdtype not in _MI_TYPES or pos + 8 + nbytes > end:
+                return False
+            if mdtype == _MI_MATRIX:
+                todo.append((pos + 8, pos + 8 + nbytes))
+            pos += 8 + nbytes + (-nbytes % 8)
+    return True
 
 
 def _matrix_name_and_size(data: bytes, endian: str):
@@ -79,6 +123,26 @@ def _matrix_name_and_size(data: bytes, endian: str):
         return raw[:n].decode("latin-1"), size
     except struct.error:
         return None, None
+
+
+def _is_v5(file) -> bool:
+    with open(file, "rb") as f:
+        head = f.read(128)
+    return len(head) == 128 and head[126:128] in (b"IM", b"MI")
+
+
+def _check_element(file, declared, var, v5, source) -> None:
+    """A v5 variable's element found and well formed before scipy's compiled reader sees it."""
+    if not v5:
+        return
+    element = declared.get(var)
+    try:
+        ok = element is not None and _well_formed(_element_bytes(file, element), element.endian)
+    except zlib.error:
+        ok = False
+    if not ok:
+        raise RecordingError("is listed in the file but its data element is damaged.", source=source,
+                             where=f"field {var!r}", fix=_RESAVE)
 
 
 def _v73(file, source) -> Table:
@@ -104,6 +168,7 @@ def read(file, source, rmap, wanted=None) -> Table:
         raise RecordingError(f"is not a readable MAT file ({type(err).__name__}: {err}).", source=source,
                              fix=_RESAVE) from err
     shapes = {name: (shape, cls) for name, shape, cls in listing}
+    v5 = _is_v5(file)
     loaded = {}
 
     def variable(var):
@@ -113,8 +178,9 @@ def read(file, source, rmap, wanted=None) -> Table:
             if cls in _NUMERIC:
                 check_vector_cost(var, shape, cls, source)
             elif var in declared:
-                check_bytes(declared[var], f"field {var!r} (a {cls}, as its element declares)", RecordingError,
+                check_bytes(declared[var].size, f"field {var!r} (a {cls}, as its element declares)", RecordingError,
                             source=source, fix="save only the signals, as vectors")
+            _check_element(file, declared, var, v5, source)
             try:
                 content = scipy.io.loadmat(file, squeeze_me=False, variable_names=[var])
             except Exception as err:  # damaged data behind a readable header
@@ -138,7 +204,8 @@ def read(file, source, rmap, wanted=None) -> Table:
         # a 1x1 struct's fields are names a map may give: listed if the struct fits the limit or a
         # map names one of them (then reading it says what it costs)
         named = any(str(label).startswith(var + "/") for label in (wanted or {}).values())
-        if cls == "struct" and tuple(shape) == (1, 1) and (named or declared.get(var, 0) <= max_bytes()):
+        size = declared[var].size if var in declared else 0
+        if cls == "struct" and tuple(shape) == (1, 1) and (named or size <= max_bytes()):
             value = variable(var)
             for name in getattr(value.dtype, "names", None) or ():
                 fields[f"{var}/{name}"] = (var, name)
