@@ -516,3 +516,41 @@ def test_mat_damaged_data_type_is_refused_not_a_crash(tmp_path):
                           env={**__import__("os").environ, "PYTHONPATH": str(ROOT)})
     assert done.returncode == 0, done.stderr[-2000:]
     assert done.stdout.startswith("RecordingError") and "field 'seat_acc'" in done.stdout, done.stdout
+
+
+def _damaged_vlen_attribute(path):
+    """An HDF5 file whose 'units' string attribute (variable length, in the global heap) claims
+    0x30000000 characters: the HDF5 library allocates that (768 MiB) before it finds the mismatch."""
+    import struct
+
+    import h5py
+    with h5py.File(path, "w") as h5:
+        h5["time"] = np.arange(N) / FS
+        h5["base_acc"] = BASE
+        h5["base_acc"].attrs["units"] = "m/s^2"
+    data = bytearray(path.read_bytes())
+    gcol = data.find(b"GCOL")
+    heap_id = struct.pack("<I", 5) + struct.pack("<Q", gcol)
+    at = data.find(heap_id)
+    assert gcol > 0 and at > 0
+    data[at:at + 4] = struct.pack("<I", 0x30000000)
+    path.write_bytes(bytes(data))
+    return path
+
+
+def test_memory_fence_bounds_what_a_damaged_hdf5_asks_of_malloc(tmp_path):
+    """Peak resident memory of a fresh process reading the file, with TUNER_MAX_BYTES = 64 MiB:
+    under 400 MiB (the fence is the process size + 64 MiB + 512 MiB of slack), where the library
+    alone asked for 768 MiB."""
+    import subprocess
+    import sys
+    path = _damaged_vlen_attribute(tmp_path / "rec.h5")
+    code = ("import resource, sys\nfrom tuner.io import load_recording\nbefore = resource.getrlimit(resource.RLIMIT_AS)\n"
+            "try:\n    load_recording(sys.argv[1])\nexcept Exception as err:\n    print(type(err).__name__)\n"
+            "assert resource.getrlimit(resource.RLIMIT_AS) == before\n"
+            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss // 1024)\n")
+    env = {**__import__("os").environ, "PYTHONPATH": str(ROOT), "TUNER_MAX_BYTES": "64MiB"}
+    done = subprocess.run([sys.executable, "-c", code, str(path)], capture_output=True, text=True, timeout=120, env=env)
+    assert done.returncode == 0, done.stderr[-2000:]
+    kind, peak_mib = done.stdout.split()
+    assert kind == "RecordingError" and int(peak_mib) < 400, done.stdout

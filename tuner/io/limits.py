@@ -28,11 +28,13 @@ from __future__ import annotations
 import math
 import os
 import re
+import threading
 import tomllib
+from contextlib import contextmanager
 
 from ..errors import TunerInputError
 
-__all__ = ["max_bytes", "setting", "check_array", "check_bytes", "check_rate", "check_step", "check_count",
+__all__ = ["max_bytes", "setting", "memory_fence", "check_array", "check_bytes", "check_rate", "check_step", "check_count",
            "read_toml", "human", "RATE_RANGE_HZ", "STEP_RANGE_S", "FLOAT_BYTES"]
 
 FLOAT_BYTES = 8                       # tuner holds every signal as float64
@@ -128,6 +130,53 @@ def check_count(value: int, limit_name: str, what: str, error=TunerInputError, *
     if value > limit:
         raise error(f"{what} is {value:,}; the limit is {limit:,} ({limit_name}).", source=source, where=where,
                     fix=(fix + "; or r" if fix else "R") + f"aise the limit ({limit_name}={value}).")
+
+
+# ---------------------------------------------------------------- compiled readers
+
+# Working memory a reader needs besides the arrays it was priced for (its buffers, its metadata)
+FENCE_SLACK = 512 << 20
+_fence_lock = threading.Lock()
+_fence_depth = [0, None]          # readers inside a fence, and the limit to restore when the last leaves
+
+
+@contextmanager
+def memory_fence():
+    """Bound the address space while a compiled library (HDF5, scipy's MAT reader, npTDMS, pyuff)
+    reads a file: what its metadata does not declare can still be asked of malloc (a damaged
+    variable-length string in HDF5 asks for up to 4 GiB before the library finds the damage).
+    The bound is the process's size now plus TUNER_MAX_BYTES plus FENCE_SLACK; beyond it malloc
+    fails and the library reports an error, which the reader turns into a refusal. Process-wide
+    (RLIMIT_AS), so nested and concurrent readers share one fence; where it cannot be set (not
+    Linux, or a lower limit already in place) reading goes on unfenced."""
+    try:
+        import resource
+        with open("/proc/self/statm") as f:
+            size = int(f.read().split()[0]) * os.sysconf("SC_PAGE_SIZE")
+    except (ImportError, OSError, ValueError, IndexError):
+        yield
+        return
+    with _fence_lock:
+        if _fence_depth[0] == 0:
+            soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+            bound = size + max_bytes() + FENCE_SLACK
+            fenced = (soft == resource.RLIM_INFINITY or soft > bound) and (hard == resource.RLIM_INFINITY or
+                                                                           hard >= bound)
+            if fenced:
+                try:
+                    resource.setrlimit(resource.RLIMIT_AS, (bound, hard))
+                except (OSError, ValueError):
+                    fenced = False
+            _fence_depth[1] = (soft, hard) if fenced else None
+        _fence_depth[0] += 1
+    try:
+        yield
+    finally:
+        with _fence_lock:
+            _fence_depth[0] -= 1
+            if _fence_depth[0] == 0 and _fence_depth[1] is not None:
+                resource.setrlimit(resource.RLIMIT_AS, _fence_depth[1])
+                _fence_depth[1] = None
 
 
 # ---------------------------------------------------------------- TOML

@@ -13,11 +13,12 @@ from __future__ import annotations
 import numpy as np
 
 from ...errors import RecordingError
-from ..limits import check_rate
+from ..limits import check_rate, memory_fence
 from . import IndexPlaces, StatedRates, Table, check_vector_cost, vector
 
-# h5py's answers to a damaged file: OSError mostly, and these from deeper in its object layer
-H5_ERRORS = (OSError, RuntimeError, KeyError, ValueError, TypeError)
+# h5py's answers to a damaged file: OSError mostly, and these from deeper in its object layer;
+# MemoryError when the memory fence stops an allocation the file's damage asked for
+H5_ERRORS = (OSError, RuntimeError, KeyError, ValueError, TypeError, MemoryError)
 # units and rates are a word or a number; a bigger attribute is not one of them and is not read
 MAX_ATTRIBUTE_ELEMENTS = 64
 
@@ -56,7 +57,7 @@ def hdf5_table(file, source, word="dataset") -> Table:
 
     shapes, units, stated = {}, {}, {}
     try:
-        with h5py.File(file, "r") as h5:
+        with memory_fence(), h5py.File(file, "r") as h5:
             def visit(name, obj):
                 if isinstance(obj, h5py.Dataset) and obj.dtype.kind in "biuf" and obj.ndim <= 2:
                     shapes[name] = (obj.shape, obj.dtype.name)
@@ -80,7 +81,7 @@ def hdf5_table(file, source, word="dataset") -> Table:
         check_vector_cost(name, shape, dtype, source, word)
         rates.note(name)
         try:
-            with h5py.File(file, "r") as h5:
+            with memory_fence(), h5py.File(file, "r") as h5:
                 values = h5[name][()]
         except H5_ERRORS as err:
             raise RecordingError(f"cannot be read ({err}).", source=source, where=f"{word} {name!r}",

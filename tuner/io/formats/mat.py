@@ -16,7 +16,7 @@ import struct
 import zlib
 
 from ...errors import RecordingError
-from ..limits import check_bytes, max_bytes
+from ..limits import check_bytes, max_bytes, memory_fence
 from . import IndexPlaces, Table, check_vector_cost, vector
 from .hdf5 import hdf5_table
 
@@ -159,7 +159,8 @@ def read(file, source, rmap, wanted=None) -> Table:
     if h5py.is_hdf5(file):
         return _v73(file, source)
     try:
-        listing = scipy.io.whosmat(file)
+        with memory_fence():
+            listing = scipy.io.whosmat(file)
         declared = _declared_sizes(file)
     except NotImplementedError as err:  # scipy's answer to v7.3 files that h5py cannot open either
         raise RecordingError("is a MATLAB v7.3 (HDF5) file whose HDF5 part cannot be read.", source=source,
@@ -182,7 +183,8 @@ def read(file, source, rmap, wanted=None) -> Table:
                             source=source, fix="save only the signals, as vectors")
             _check_element(file, declared, var, v5, source)
             try:
-                content = scipy.io.loadmat(file, squeeze_me=False, variable_names=[var])
+                with memory_fence():
+                    content = scipy.io.loadmat(file, squeeze_me=False, variable_names=[var])
             except Exception as err:  # damaged data behind a readable header
                 raise RecordingError(f"is not a readable MAT file ({type(err).__name__}: {err}).", source=source,
                                      where=f"variable {var!r}", fix=_RESAVE) from err

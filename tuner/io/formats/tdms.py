@@ -11,7 +11,7 @@ each channel's length. A channel's data is read when tuner loads it, after its l
 from __future__ import annotations
 
 from ...errors import RecordingError
-from ..limits import check_rate
+from ..limits import check_rate, memory_fence
 from . import IndexPlaces, StatedRates, Table, check_vector_cost, vector
 
 _RE_EXPORT = "re-export it from the logger, or export CSV."
@@ -38,7 +38,8 @@ def read(file, source, rmap, wanted=None) -> Table:
     from nptdms import TdmsFile
 
     try:
-        meta = TdmsFile.read_metadata(file)
+        with memory_fence():
+            meta = TdmsFile.read_metadata(file)
         channels = {}
         for group in meta.groups():
             for channel in group.channels():
@@ -59,7 +60,7 @@ def read(file, source, rmap, wanted=None) -> Table:
         check_vector_cost(name, (length,), dtype, source, "channel")
         rates.note(name)
         try:
-            with TdmsFile.open(file) as tdms:
+            with memory_fence(), TdmsFile.open(file) as tdms:
                 values = tdms[group][channel][:]
         except Exception as err:
             raise _damaged(err, source, f"channel {name!r}") from err

@@ -11,7 +11,7 @@ import os
 import numpy as np
 
 from ...errors import RecordingError
-from ..limits import check_bytes, check_rate, human
+from ..limits import check_bytes, check_rate, human, memory_fence
 from . import IndexPlaces, StatedRates, Table, vector
 
 TIME_RESPONSE = 1
@@ -27,7 +27,8 @@ def _sets(file, source):
                 "bytes of memory per byte)", RecordingError, source=source,
                 fix="export the time histories as HDF5, MAT or NPZ, or cut them into shorter files")
     try:
-        sets = pyuff.UFF(str(file)).read_sets()
+        with memory_fence():
+            sets = pyuff.UFF(str(file)).read_sets()
     except Exception as err:  # pyuff raises bare Exception on files it cannot parse
         raise RecordingError(f"is not a readable UFF file ({type(err).__name__}: {err}).", source=source,
                              fix="re-export it as UFF dataset 58, or export CSV.") from err
