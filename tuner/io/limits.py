@@ -17,6 +17,7 @@ text columns           10000                   ``TUNER_MAX_COLUMNS``
 TOML nesting depth     32                      ``TUNER_MAX_TOML_DEPTH``
 TOML file size         1 MiB                   ``TUNER_MAX_TOML_BYTES``
 GA population          100000 per generation   ``TUNER_MAX_POPULATION``
+reader address space   process + limit + 512M  (follows ``TUNER_MAX_BYTES``; see :func:`memory_fence`)
 =====================  ======================  =========================================================
 
 Limits are read from the environment at each check (not at import), so a test or a run can change
