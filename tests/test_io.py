@@ -556,3 +556,19 @@ def test_atomic_keeps_permissions_of_replaced_file(tmp_path):
     os.chmod(target, 0o640)
     atomic_write_text(target, "new")
     assert stat.S_IMODE(os.stat(target).st_mode) == 0o640
+
+
+def test_atomic_write_replaces_a_link_and_never_writes_its_target(tmp_path):
+    """A link at the target is replaced by the new file; what it pointed to is untouched (issue 28:
+    a link named like an output made tuner overwrite an input recording with a PNG)."""
+    victim = tmp_path / "recording.csv"
+    victim.write_text("time,base_acc\n0,1\n")
+    link = tmp_path / "fit.png"
+    link.symlink_to(victim)
+    atomic_write_text(link, "new")
+    assert victim.read_text() == "time,base_acc\n0,1\n"
+    assert not link.is_symlink() and link.read_text() == "new"
+    with pytest.raises(FileExistsError, match="not a plain file"):
+        with atomic_path(tmp_path / "plot.png") as tmp:
+            tmp.symlink_to(victim)             # something put a link at the temporary's name
+    assert victim.read_text() == "time,base_acc\n0,1\n" and not (tmp_path / "plot.png").exists()
