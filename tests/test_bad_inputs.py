@@ -446,9 +446,16 @@ def test_second_run_into_a_locked_out_is_refused(tiny, tmp_path):
     prob, rec = tiny
     out = tmp_path / "o"
     out.mkdir()
-    owner = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    # the lock is the OS's (flock): a run holds it only while its process holds the file locked, so the
+    # other "run" here really locks it (a lock file naming a live pid no longer blocks: the pid may be reused)
+    holder = ("import fcntl, json, os, sys, time\n"
+              f"fd = os.open({str(out / '.tuner.lock')!r}, os.O_RDWR | os.O_CREAT)\n"
+              "fcntl.flock(fd, fcntl.LOCK_EX)\n"
+              "os.write(fd, json.dumps({'pid': os.getpid(), 'host': os.uname().nodename, 'since': 'now'}).encode())\n"
+              "print('held', flush=True)\ntime.sleep(60)\n")
+    owner = subprocess.Popen([sys.executable, "-c", holder], stdout=subprocess.PIPE, text=True)
     try:
-        (out / ".tuner.lock").write_text(json.dumps({"pid": owner.pid, "host": os.uname().nodename}))
+        assert owner.stdout.readline().strip() == "held"
         _check(tmp_path, ["identify", prob, "--out", out, "--quiet"], [prob, rec], "--out", str(owner.pid))
         assert not (out / "result.json").exists()
     finally:

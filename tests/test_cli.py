@@ -165,13 +165,19 @@ def test_sensitivity_command_writes_table5_layout(tmp_path):
 def test_sensitivity_refuses_a_folder_another_run_holds(tmp_path):
     import os
     import socket
+    import fcntl
     out = tmp_path / "busy"
     out.mkdir()
-    # this test's own process is alive: the lock is held
-    (out / ".tuner.lock").write_text(json.dumps({"pid": os.getpid(), "host": socket.gethostname()}))
+    # this test's own process holds the OS lock (flock) the run takes; a lock file naming a live pid
+    # alone no longer blocks, since pids are reused
+    fd = os.open(out / ".tuner.lock", os.O_RDWR | os.O_CREAT)
+    fcntl.flock(fd, fcntl.LOCK_EX)
+    os.write(fd, json.dumps({"pid": os.getpid(), "host": socket.gethostname(), "since": "now"}).encode())
     r = tuner("sensitivity", ROOT / "problems" / "c1c2_match.toml", "--records", DATA / "highway_85kmh.csv",
               "--out", out)
+    os.close(fd)
     assert r.returncode == 2 and "another tuner run" in r.stderr and "Traceback" not in r.stderr
+    assert str(os.getpid()) in r.stderr and "fuser" in r.stderr          # who holds it, how to clear it
     assert sorted(p.name for p in out.iterdir()) == [".tuner.lock"]
 
 

@@ -466,13 +466,14 @@ class Solution:
         """result.json, summary.md and figures into ``out_dir`` (``tuner.runs.write_outputs``), judged
         first as the command line judges ``--out``: a folder that holds a finished result is refused
         without ``force``, and no file the problem reads is ever written over."""
-        from .io.outputs import check_dir, input_files
+        from .io.outputs import input_files
         from .report import problem_records
-        from .runs import RUN_OUTPUTS, write_outputs
+        from .runs import write_outputs
         source = getattr(self.problem, "source", None)
         inputs = input_files([source if source != "<memory>" else None], problem_records(self.problem))
-        check_dir(out_dir, inputs=inputs, flag="out_dir", force=force, names=RUN_OUTPUTS)
-        return write_outputs(self.problem, self.result, out_dir, identifiability=self.identifiability)
+        # judged and written under io.outputs' one policy (RunFolder): files tuner did not write are never replaced
+        return write_outputs(self.problem, self.result, out_dir, identifiability=self.identifiability,
+                             force=force, inputs=inputs)
 
 
 def _run(kind, prob, *, records, duration_s, solver, seed, jobs, backend, generations, islands, subpopulation,

@@ -6,6 +6,7 @@ it and exits with status 2; results are written atomically, so nothing is left h
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
 from pathlib import Path
@@ -144,8 +145,12 @@ def _parser() -> argparse.ArgumentParser:
     _map_flag(p)
     _force_flag(p)
     p = sub.add_parser("generate", help="remake the bundled synthetic recordings bit-identically")
-    p.add_argument("--out", type=Path, default=None, help="folder (default problems/data)")
+    p.add_argument("--out", type=Path, default=None,
+                   help="a new (or empty, or earlier `tuner generate`) folder; without it, the bundled problems/data "
+                        "is rewritten, which needs --force")
     p.add_argument("--seed", type=_seed, default=None)
+    p.add_argument("--force", action="store_true",
+                   help="replace an earlier generate's files in --out, or (without --out) the bundled problems/data")
     p = sub.add_parser("metrics", help="ride-comfort metrics of recordings")
     p.add_argument("files", type=Path, nargs="+")
     p.add_argument("--json", type=Path, default=None)
@@ -174,7 +179,7 @@ def _parser() -> argparse.ArgumentParser:
 def _problem_inputs(path, problem, records, args) -> list:
     """Every file a run reads: none of them may be an output."""
     from .io.outputs import input_files
-    return input_files([path, args.map, getattr(args, "warm_start", None)], records)
+    return input_files([path, args.map, getattr(args, "warm_start", None)], records, maps=[args.map])
 
 
 def _check_objectives(path, problem, solver) -> None:
@@ -188,7 +193,7 @@ def _check_objectives(path, problem, solver) -> None:
 
 
 def _run_problem(args, kind):
-    from .io.outputs import RunLock, check_dir, safe_name, write_owner
+    from .io.outputs import RunFolder, safe_name
     from .problems.definition import load_problem
     from .runs import progress_printer, solve, write_outputs
     from . import report
@@ -209,24 +214,24 @@ def _run_problem(args, kind):
     out = args.out or Path("out") / safe_name(problem.name)
     checkpoint = out / CHECKPOINT_NAME
     owner = str(Path(path).resolve())
-    from .runs import RUN_OUTPUTS
-    names = RUN_OUTPUTS + (CHECKPOINT_NAME,)
+    from .runs import RUN_OUTPUTS, RUN_PATTERNS
     inputs = _problem_inputs(path, problem, records, args)
-    check_dir(out, inputs=inputs, force=True, names=names)     # writable at all; the rest once we know more
-    _refuse_legacy_checkpoint(out, args.resume)
-    resumable = bool(args.resume and checkpoint.exists())
+    try:
+        _refuse_legacy_checkpoint(out, args.resume)
+        resumable = bool(args.resume and checkpoint.exists())
+    except OSError as exc:          # a name too long even to look at: the --out refusal, before computing
+        from .io.outputs import _oserror
+        raise _oserror(out, "--out", exc) from None
     if args.resume and not resumable:
         sys.stderr.write(f"tuner: no checkpoint {checkpoint} to resume from; starting the run from the beginning\n")
-    check_dir(out, inputs=inputs, force=args.force, owner=owner, resumable=resumable, names=())
+    # judged before computing, again under the lock; written through the one output policy (io.outputs)
+    folder = RunFolder(out, inputs=inputs, force=args.force, owner=owner, resumable=resumable,
+                       names=RUN_OUTPUTS + (CHECKPOINT_NAME,), patterns=RUN_PATTERNS, command=kind)
     x0 = _warm_start(args.warm_start, problem) if args.warm_start else None
     backend = _backend(args)
-    with RunLock(out) as lock:
-        if lock.note:
-            sys.stderr.write(f"tuner: {lock.note}\n")
-        # again under the lock: a run that checked before another finished and took the lock after it
-        # released it would otherwise overwrite that run's finished result
-        check_dir(out, inputs=inputs, force=args.force, owner=owner, resumable=resumable, names=())
-        write_owner(out, owner)
+    folder.judge()
+    with folder:
+        _say_notes(folder)
         progress = None if args.quiet else progress_printer(sys.stderr, problem)
         conditions = getattr(problem, "conditions", ())
         sys.stderr.write(f"tuner {kind} {problem.name}: {len(problem.free)} free parameters, "
@@ -263,7 +268,7 @@ def _run_problem(args, kind):
         if misfit is not None:
             print("misfit check: " + "\n".join(misfit.lines()))
         files = write_outputs(problem, result, out, backend=backend, identifiability=ident,
-                              landscape=not args.no_landscape, misfit=misfit)
+                              landscape=not args.no_landscape, misfit=misfit, run=folder)
     print("wrote " + ", ".join(str(f) for f in files.values()))
     if result.n_failed:
         sys.stderr.write(f"tuner: {result.n_failed} of {result.n_evaluations} evaluations failed (could not be "
@@ -322,9 +327,11 @@ def _check_scheduler(address, timeout_s: float = 3.0) -> None:
 def _warm_start(path: Path, problem):
     """The free parameters' values from an earlier result.json (SI), as a start point."""
     import numpy as np
+    from .io.outputs import finished_result
     if path.is_dir():
         raise TunerInputError("is a folder, not a result file", source=str(path), where="--warm-start",
                               fix=f"give the result file in it, e.g. --warm-start {path / 'result.json'}")
+    finished_result(path, "--warm-start")      # the run its folder's manifest records, not a mix of two
     try:
         params = json.loads(path.read_text(encoding="utf-8"))["params"]
         x = np.array([float(params[n]["value"]) for n in problem.names])
@@ -392,7 +399,9 @@ def _simulate(args):
     from .models.seat_simulator import simulate_seat
 
     from .io.outputs import check_file, input_files
-    check_file(args.out, inputs=input_files([args.recording, args.map, args.seat]), flag="--out", force=args.force)
+    # every file the map and the seat file name is an input too (a map's travel file, a seat's damper curve)
+    check_file(args.out, inputs=input_files([args.recording, args.map, args.seat], maps=[args.map], seats=[args.seat]),
+               flag="--out", force=args.force)
     if args.seat is not None and args.model != "air_seat":
         raise TunerInputError("--seat is a seat file of the 002 air seat", where="--seat",
                               fix="add --model air_seat, or leave --seat out")
@@ -428,10 +437,27 @@ def _simulate(args):
 
 
 def _generate(args):
-    from .datasets.bundled import DEFAULT_SEED as GEN_SEED, generate_bundled
-    out = args.out or (bundled_problems_dir() / "data")
+    from .datasets.bundled import DEFAULT_SEED as GEN_SEED, bundled_names, generate_bundled
+    from .io.outputs import RunFolder
     seed = GEN_SEED if args.seed is None else args.seed
-    report = generate_bundled(out, seed=seed, progress=lambda msg: sys.stderr.write(f"  {msg}\n"))
+    say = lambda msg: sys.stderr.write(f"  {msg}\n")
+    if args.out is None:
+        # the bundled data are the repository's inputs (tests, problems, results are made from them):
+        # rewritten only when asked, as a maintainer remaking them
+        data = bundled_problems_dir() / "data"
+        if not args.force:
+            raise TunerInputError(f"would rewrite the bundled recordings in {data}, which problems, tests and "
+                                  "published results read", where="--out",
+                                  fix="give --out NEW_FOLDER to write them elsewhere, or add --force to remake the "
+                                      "bundled ones in place")
+        report = generate_bundled(data, seed=seed, progress=say)
+    else:
+        folder = RunFolder(args.out, force=args.force, names=bundled_names(), finished="conditions.json",
+                           command="generate").judge()
+        with folder:
+            _say_notes(folder)
+            report = generate_bundled(folder.stage, seed=seed, progress=say, shown_as=args.out)
+            folder.commit()
     for row in report:
         print(row)
     return 0
@@ -443,9 +469,9 @@ def _metrics(args):
     from .signals.metrics import METRIC_KEYS as keys, record_metrics, seat_ratio
     from .io.atomic import atomic_write_text
 
-    from .io.outputs import check_file
+    from .io.outputs import check_file, input_files
     if args.json:
-        check_file(args.json, inputs=list(args.files) + ([args.map] if args.map else []), flag="--json",
+        check_file(args.json, inputs=input_files([*args.files, args.map], maps=[args.map]), flag="--json",
                    force=args.force)
     files = []
     print(f"weighting: {args.weighting}; accelerations in m/s^2, VDV/eVDV in m/s^1.75, crest and SEAT in -")
@@ -473,16 +499,28 @@ def _transmissibility(args):
     from .io.recording import read_as_list
     from .io.atomic import atomic_write_text
     from .io.load import load_recording
-    from .io.outputs import check_dir, check_file
+    from .io.outputs import RunFolder, check_file, input_files
     from .signals.transmissibility import DEFAULT_SEGMENT_S, analyse_transmissibility, report_dict
     from .signals.transmissibility_plot import plot_transmissibility
 
-    inputs = list(args.files) + ([args.map] if args.map else [])
+    inputs = input_files([*args.files, args.map], maps=[args.map])
     check_file(args.json, inputs=inputs, flag="--json", force=args.force)
     stems = [Path(f).stem for f in args.files]
     plots = [f"{s if stems.count(s) == 1 else f'{i + 1}_{s}'}_transmissibility.png" for i, s in enumerate(stems)]
-    if args.out:
-        check_dir(args.out, inputs=inputs, flag="--out", force=args.force, names=plots, finished=plots[0])
+    folder = (RunFolder(args.out, inputs=inputs, force=args.force, names=plots, finished=plots[0],
+                        command="transmissibility").judge() if args.out else None)
+    with folder or contextlib.nullcontext():
+        if folder:
+            _say_notes(folder)
+        return _transmissibility_run(args, inputs, plots, folder)
+
+
+def _transmissibility_run(args, inputs, plots, folder):
+    from .io.recording import read_as_list
+    from .io.atomic import atomic_write_text
+    from .io.load import load_recording
+    from .signals.transmissibility import DEFAULT_SEGMENT_S, analyse_transmissibility, report_dict
+    from .signals.transmissibility_plot import plot_transmissibility
     segment_s = DEFAULT_SEGMENT_S if args.segment_s is None else args.segment_s
     results, recs = [], []
     for path in args.files:
@@ -499,8 +537,10 @@ def _transmissibility(args):
         seat = "n/a" if res.seat is None else f"{res.seat:.3f}"
         print(f"{Path(path).name}: SEAT (Wk) {seat}; {said}; Welch {res.segment_s:g} s {res.window}, "
               f"{res.n_averages} averages" + (f"; dwells {dwells}" if dwells else ""))
-        if args.out:
-            plot_transmissibility([res], Path(args.out) / plots[len(results) - 1])
+        if folder:
+            plot_transmissibility([res], folder.file(plots[len(results) - 1]))
+    if folder:
+        folder.commit()
     doc = report_dict(results)
     for entry, read_as in zip(doc["files"], read_as_list(recs)):
         entry["read_as"] = read_as
@@ -511,13 +551,13 @@ def _transmissibility(args):
 
 def _rig(args):
     from .io.load import load_recording
-    from .io.outputs import check_file
+    from .io.outputs import check_file, input_files
     from .io.save import save_recording_csv
     from .rig.exudyn_rig import TERMS
     from .rig.hardpoints import read_seat
     from .rig.run import run_rig
 
-    inputs = [args.seat, args.input] + ([args.map] if args.map else [])
+    inputs = input_files([args.seat, args.input, args.map], maps=[args.map], seats=[args.seat])
     check_file(args.out, inputs=inputs, flag="--out", force=args.force)
     read_seat(args.seat)            # a bad seat file is named before the recording is read
     base = load_recording(args.input, recording_map=args.map)
@@ -541,7 +581,7 @@ def _sensitivity(args):
     from .problems.definition import load_problem
     from .io.atomic import atomic_write_text
 
-    from .io.outputs import RunLock, check_dir, input_files
+    from .io.outputs import RunFolder, input_files
     from .report import problem_records as report_records
     problem = load_problem(args.problem, recording_map=args.map)
     from .problems.definition import MIN_RECORD_S
@@ -551,22 +591,20 @@ def _sensitivity(args):
     for rec in records:
         refuse_unphysical_recording(rec)
     _say_read_as(records)
-    inputs = input_files([args.problem, args.map], records)
+    inputs = input_files([args.problem, args.map, *(args.records or ())], records, maps=[args.map])
 
-    def judge():
-        check_dir(args.out, inputs=inputs, force=args.force, finished="sensitivity.json",
-                  names=("sensitivity.md", "sensitivity.json", "sensitivity.png"))
-
-    judge()
+    folder = RunFolder(args.out, inputs=inputs, force=args.force, finished="sensitivity.json",
+                       names=("sensitivity.md", "sensitivity.json", "sensitivity.png"), command="sensitivity").judge()
     params = problem.as_dict(problem.x0)
-    with RunLock(args.out):
-        judge()        # again under the lock: another run may have finished into the folder meanwhile
+    with folder:
+        _say_notes(folder)
         res = sensitivity(params, records, weighting=args.weighting)
         print(res.to_markdown())        # before writing: a failing disk cannot lose the answer
-        atomic_write_text(args.out / "sensitivity.md", res.to_markdown())
-        res.plot(args.out / "sensitivity.png")
-        atomic_write_text(args.out / "sensitivity.json", json.dumps({**res.to_dict(), "records": read_as_list(records)},
-                                                                    indent=2))
+        atomic_write_text(folder.file("sensitivity.md"), res.to_markdown())
+        res.plot(folder.file("sensitivity.png"))
+        atomic_write_text(folder.file("sensitivity.json"), json.dumps({**res.to_dict(), "records": read_as_list(records)},
+                                                                      indent=2))
+        folder.commit()
     print(f"wrote {args.out}/sensitivity.md, sensitivity.json, sensitivity.png")
     return 0
 
@@ -592,15 +630,28 @@ def _diagnose(args):
         from .effects.baselines import air_seat_baseline
         from .models.air_seat import load_setup
         model = air_seat_baseline(load_setup(args.seat))      # bad files: one message naming file and key
-    from .io.outputs import check_dir, check_file
-    inputs = (list(args.train) + list(args.holdout) + ([args.map] if args.map else [])
-              + ([args.seat] if args.seat else []))
+    from .io.outputs import RunFolder, check_file, input_files
+    inputs = input_files([*args.train, *args.holdout, args.map, args.seat], maps=[args.map], seats=[args.seat])
     check_file(args.json, inputs=inputs, flag="--json", force=args.force)
-    if args.out:
-        check_dir(args.out, inputs=inputs, force=True, names=("plot.png",))
-    if args.propose_test:
-        check_dir(args.propose_test, inputs=inputs, flag="--propose-test", force=args.force,
-                  finished="proposed_test.json", names=("proposed_test.csv", "proposed_test.json"))
+    # --out (plots) and --propose-test: run folders like any other (a folder of plots was always replaced:
+    # force there as before, but never a file tuner did not write)
+    plots = (RunFolder(args.out, inputs=inputs, force=True, names=PLOTS, finished=PLOTS[0],
+                       command="diagnose").judge() if args.out else None)
+    proposal = (RunFolder(args.propose_test, inputs=inputs, flag="--propose-test", force=args.force,
+                          finished="proposed_test.json", names=("proposed_test.csv", "proposed_test.json"),
+                          command="diagnose --propose-test").judge() if args.propose_test else None)
+    with contextlib.ExitStack() as stack:
+        for folder in (plots, proposal):
+            if folder:
+                _say_notes(stack.enter_context(folder))
+        return _diagnose_run(args, model, plots, proposal)
+
+
+def _diagnose_run(args, model, plots, proposal):
+    from .io.recording import read_as_list
+    from .analysis.diagnosis import DiagnosisOptions, run_diagnosis
+    from .io.atomic import atomic_write_text
+    from .io.load import load_recordings
     need = ("base_acc", "seat_acc")
     from .problems.definition import MIN_RECORD_S
     train = load_recordings(args.train, require=need, recording_map=args.map, min_duration_s=MIN_RECORD_S)
@@ -620,17 +671,28 @@ def _diagnose(args):
     print(rep.summary)      # before writing: a failing disk cannot lose the answer
     atomic_write_text(args.json, json.dumps({**json.loads(rep.to_json()), "records": {
         "train": read_as_list(train), "holdout": read_as_list(holdout)}}, indent=2, allow_nan=True))
-    if args.out:
-        rep.plot(args.out)
+    if plots:
+        rep.plot(plots.stage)
+        plots.commit()
     wrote = [str(args.json)] + ([f"plots in {args.out}"] if args.out else [])
-    if args.propose_test:
+    if proposal:
         if rep.proposal is None:
             sys.stderr.write("tuner diagnose: no test proposed (the verdict is 'none' or there was no second "
                              "candidate); nothing written to --propose-test\n")
         else:
-            wrote += [str(p) for p in rep.proposal.write(args.propose_test)]
+            rep.proposal.write(proposal.stage)
+            wrote += [str(p) for p in proposal.commit().values()]
     print("wrote " + ", ".join(wrote))
     return 0
+
+
+PLOTS = ("diagnosis_psd.png", "diagnosis_regimes.png", "diagnosis_candidates.png", "diagnosis_ladder.png")
+
+
+def _say_notes(folder) -> None:
+    """What taking the folder over did (a stale lock, an interrupted switch finished), on stderr."""
+    for note in folder.notes:
+        sys.stderr.write(f"tuner: {note}\n")
 
 
 def _os_error(exc: OSError) -> TunerInputError:

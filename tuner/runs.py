@@ -98,26 +98,45 @@ def _polish(problem, result, seed, backend, progress=None):
                    message=f"{result.message}; polished by local search, {method} ({local.message})")
 
 
-# outputs a run writes only for some problems or options: one left by an earlier run into the same
-# folder (--force) would be read as this run's, so write_outputs removes the ones it did not write
+# what a run may write into its folder; a file tuner did not write at one of these names (or at a
+# fit_<record>.png) is refused by io.outputs, --force or not. Files an earlier run wrote and this one
+# does not (the optional ones) are removed by the commit, as the manifest lists them, so none is read
+# as this run's.
 OPTIONAL_OUTPUTS = ("landscape.png", "damper.csv", "damper.png", "pareto.csv", "pareto.png")
 RUN_OUTPUTS = ("result.json", "summary.md", "evaluations.csv", "convergence.png") + OPTIONAL_OUTPUTS
+RUN_PATTERNS = (r"^fit_.*\.png$",)
 
 
 def write_outputs(problem, result, out_dir, *, jobs: int = 1, backend=None, identifiability=None,
-                  landscape_n: int = 31, landscape: bool = True, misfit="auto"):
-    """result.json, evaluations.csv (every evaluated point), summary.md and figures in out_dir (each
-    written atomically). An optimisation also gets its interpretation (``tuner.analysis.interpret``:
+                  landscape_n: int = 31, landscape: bool = True, misfit="auto", run=None, force: bool = False,
+                  inputs=()):
+    """result.json, evaluations.csv (every evaluated point), summary.md and figures in out_dir, all
+    switched in together (``io.outputs.RunFolder``: staged, then committed with the folder's
+    manifest; ``run`` an entered RunFolder of out_dir, else one is opened here with ``force`` and
+    ``inputs``). An optimisation also gets its interpretation (``tuner.analysis.interpret``:
     active bounds and what lies beyond them, gain over the initial design, the flat region, the knee),
     ``landscape.png`` (two free parameters, one objective; ``landscape=False`` skips the grid),
     ``pareto.csv``/``pareto.png`` (nsga2) and ``damper.csv``/``damper.png`` (seat damper C_1/C_2 free).
     An identification gets its misfit check (``tuner.analysis.misfit``): ``misfit`` a ``MisfitReport``,
-    None for none, "auto" to make it here."""
+    None for none, "auto" to make it here. Returns {key: final path}."""
+    if run is None:
+        from .io.outputs import RunFolder
+        with RunFolder(out_dir, flag="out_dir", inputs=inputs, names=RUN_OUTPUTS, patterns=RUN_PATTERNS,
+                       force=force, command=problem.kind) as own:
+            return write_outputs(problem, result, out_dir, jobs=jobs, backend=backend,
+                                 identifiability=identifiability, landscape_n=landscape_n, landscape=landscape,
+                                 misfit=misfit, run=own)
+    files = _write_staged(problem, result, run.stage, Path(out_dir), jobs=jobs, backend=backend,
+                          identifiability=identifiability, landscape_n=landscape_n, landscape=landscape, misfit=misfit)
+    final = run.commit()
+    return {k: final[p.name] for k, p in files.items()}
+
+
+def _write_staged(problem, result, out, real_out, *, jobs, backend, identifiability, landscape_n, landscape, misfit):
+    """Every output into ``out`` (the staging folder); ``real_out`` is where they will be read."""
     from .io.atomic import atomic_write_text
     from . import report
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     sections = []
     payload = result.to_dict()
     # how each recording was read (path, format, channel map, units as recorded, conversions, fs source):
@@ -129,7 +148,7 @@ def write_outputs(problem, result, out_dir, *, jobs: int = 1, backend=None, iden
         payload["identifiability"] = identifiability.to_dict()
     if misfit == "auto":
         from .analysis.misfit import misfit_or_none
-        misfit = (misfit_or_none(problem, result.x, identifiability, diagnose_json=out / "diagnose.json")
+        misfit = (misfit_or_none(problem, result.x, identifiability, diagnose_json=real_out / "diagnose.json")
                   if problem.kind == "identify" else None)
     if misfit is not None:
         # beside the intervals it judges: whether they are reliable, and widened ones if not
@@ -167,11 +186,6 @@ def write_outputs(problem, result, out_dir, *, jobs: int = 1, backend=None, iden
         files["evaluations"] = out / "evaluations.csv"
         atomic_write_text(files["evaluations"], result.evaluations.to_csv_text())
     atomic_write_text(files["summary"], report.summary_markdown(problem, result, sections))
-    written = set(files.values())
-    for name in OPTIONAL_OUTPUTS:
-        if out / name not in written:
-            (out / name).unlink(missing_ok=True)
-    # result.json last: its presence marks a finished run (io.outputs refuses to overwrite it unasked)
     atomic_write_text(files["json"], json.dumps(payload, indent=2))
     return files
 

@@ -150,12 +150,20 @@ def generate_condition(condition: Condition, seed: int = DEFAULT_SEED, **kw) -> 
 
 
 
+def bundled_names(conditions=CONDITIONS) -> tuple:
+    """The files ``generate_bundled`` writes (for the output policy to judge before computing)."""
+    return tuple(c.file_name for c in conditions) + ("conditions.json", "README.md")
+
+
 def generate_bundled(out_dir: Path, seed: int = DEFAULT_SEED, progress: Callable[[str], None] | None = None,
-                     conditions=CONDITIONS) -> list[dict]:
+                     conditions=CONDITIONS, shown_as=None) -> list[dict]:
     """(Re)make the bundled data in ``out_dir``: one CSV per condition, conditions.json and
     README.md. Bit-identical for the same seed (on the same platform). ``progress`` gets one
-    line of text per condition. Returns the per-condition reports (with "file")."""
+    line of text per condition. Returns the per-condition reports (with "file"). ``shown_as``:
+    the folder named in the progress lines (``tuner generate`` writes into a staging folder of
+    it, tuner.io.outputs.RunFolder)."""
     out_dir = Path(out_dir)
+    shown = Path(shown_as) if shown_as is not None else out_dir
     out_dir.mkdir(parents=True, exist_ok=True)
     t0 = _time.perf_counter()
     reports = []
@@ -174,7 +182,7 @@ def generate_bundled(out_dir: Path, seed: int = DEFAULT_SEED, progress: Callable
             progress(f"{cond.name}: Gd(n0) = {rep['gd_n0_1e-6_m3']:.2f}e-6 m^3 (class {rep['iso_class']}), "
                      f"wrms {rep['achieved_wrms_m_s2']:.4f} m/s^2 vs {cond.target_wrms:g} "
                      f"({100 * rep['relative_error']:+.2f} %), {rep['calibration_iterations']} iterations "
-                     f"-> {path}")
+                     f"-> {shown / path.name}")
     total = _time.perf_counter() - t0
     doc = bundle_description(seed, reports)
     doc["speed_trend"] = speed_trend(reports, seed)
@@ -184,7 +192,7 @@ def generate_bundled(out_dir: Path, seed: int = DEFAULT_SEED, progress: Callable
     atomic_write_text(out_dir / "conditions.json", json.dumps(doc, indent=2) + "\n")
     atomic_write_text(out_dir / "README.md", render_readme(doc))
     if progress:
-        progress(f"{len(reports)} conditions in {total:.1f} s -> {out_dir}")
+        progress(f"{len(reports)} conditions in {total:.1f} s -> {shown}")
     return reports
 
 

@@ -41,7 +41,7 @@ from pathlib import Path
 from ..errors import RecordingError
 from .units import SI_UNITS, UnitProblem, si_factor
 
-__all__ = ["RecordingMap", "read_map", "as_map", "DELIMITERS"]
+__all__ = ["RecordingMap", "read_map", "as_map", "DELIMITERS", "map_files"]
 
 SIGNALS = tuple(SI_UNITS)
 SECTIONS = ("columns", "units", "scale", "offset", "files", "read")
@@ -71,6 +71,15 @@ class RecordingMap:
 
 
 NO_MAP = RecordingMap()
+
+
+def map_files(path) -> list:
+    """Every file the map at ``path`` names (``[files]``), as paths: inputs, which no output may be
+    (tuner.io.outputs). A map that cannot be read names none here; reading it refuses it later."""
+    try:
+        return [Path(f) for f in read_map(path).files.values()]
+    except (RecordingError, OSError, ValueError):
+        return []
 
 
 def as_map(value) -> RecordingMap:

@@ -118,6 +118,17 @@ def read_seat(path):
         friction_width_m_s=r.number("friction", "smoothing_width_m_s", 0.001), source=str(path))
 
 
+def seat_files(path) -> list:
+    """The curve files the seat file at ``path`` names (spring and damper), as paths: inputs, which no
+    output may be (tuner.io.outputs). A seat file that cannot be read names none here; reading it
+    refuses it later."""
+    try:
+        setup = read_seat(path)
+    except (TunerInputError, OSError, ValueError):
+        return []
+    return [Path(c.source) for c in (setup.spring, setup.damper) if c.source and c.source != "<memory>"]
+
+
 def rig_step_s(path) -> float:
     """The rig's fixed step [s] from the seat file's [rig] section (default 1 ms)."""
     path = Path(path)
