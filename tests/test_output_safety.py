@@ -536,3 +536,42 @@ def test_a_link_at_the_lock_name_is_refused_not_followed(tmp_path):
         with RunLock(out):
             pass
     assert victim.read_text() == "keep\n"
+
+
+# ------------------------------------------------------------ the other writers, judged before computing
+def test_diagnose_out_and_propose_test_refuse_files_tuner_did_not_write(inputs, tmp_path):
+    """diagnose's plot folder and --propose-test go through the same policy (refused before the diagnosis)."""
+    prob, rec = inputs
+    plots, proposal = tmp_path / "plots", tmp_path / "proposal"
+    plots.mkdir()
+    proposal.mkdir()
+    (plots / "diagnosis_psd.png").symlink_to(rec)
+    (proposal / "proposed_test.csv").write_text("mine\n")
+    before = snapshot(rec), tree(plots), tree(proposal)
+    base = ["diagnose", "--train", rec, "--holdout", rec, "--json", tmp_path / "d.json", "--force"]
+    assert_refused(*run(base + ["--out", plots])[::2], "diagnosis_psd.png")
+    assert_refused(*run(base + ["--propose-test", proposal])[::2], "proposed_test.csv")
+    fresh = tmp_path / "fresh"
+    assert_refused(*run(base + ["--out", fresh, "--propose-test", proposal])[::2], "proposed_test.csv")
+    assert (snapshot(rec), tree(plots), tree(proposal)) == before and not fresh.exists()
+    assert not (tmp_path / "d.json").exists()
+
+
+def test_solution_write_goes_through_the_same_policy(inputs, tmp_path):
+    """tuner.api's Solution.write: the user's summary.md is refused by name, force or not."""
+    from tuner.api import Solution
+    from tuner.problems.definition import load_problem
+    from tuner.runs import solve
+    prob, rec = inputs
+    problem = load_problem(prob)
+    result = solve(problem, "ga", seed=1)
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "summary.md").write_text("mine\n")
+    solution = Solution(problem=problem, result=result)
+    for force in (False, True):
+        with pytest.raises(TunerInputError, match="summary.md"):
+            solution.write(out, force=force)
+    assert os.listdir(out) == ["summary.md"] and (out / "summary.md").read_text() == "mine\n"
+    files = solution.write(tmp_path / "new")
+    assert finished_run(tmp_path / "new") and all(Path(p).exists() for p in files.values())

@@ -637,9 +637,14 @@ def _diagnose(args):
     # force there as before, but never a file tuner did not write)
     plots = (RunFolder(args.out, inputs=inputs, force=True, names=PLOTS, finished=PLOTS[0],
                        command="diagnose").judge() if args.out else None)
-    proposal = (RunFolder(args.propose_test, inputs=inputs, flag="--propose-test", force=args.force,
-                          finished="proposed_test.json", names=("proposed_test.csv", "proposed_test.json"),
-                          command="diagnose --propose-test").judge() if args.propose_test else None)
+    try:
+        proposal = (RunFolder(args.propose_test, inputs=inputs, flag="--propose-test", force=args.force,
+                              finished="proposed_test.json", names=("proposed_test.csv", "proposed_test.json"),
+                              command="diagnose --propose-test").judge() if args.propose_test else None)
+    except TunerInputError:
+        if plots:
+            plots.abandon()         # refused: the plots folder judge() made goes again (if empty)
+        raise
     with contextlib.ExitStack() as stack:
         for folder in (plots, proposal):
             if folder:
