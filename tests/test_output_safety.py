@@ -575,3 +575,49 @@ def test_solution_write_goes_through_the_same_policy(inputs, tmp_path):
     assert os.listdir(out) == ["summary.md"] and (out / "summary.md").read_text() == "mine\n"
     files = solution.write(tmp_path / "new")
     assert finished_run(tmp_path / "new") and all(Path(p).exists() for p in files.values())
+
+
+_KILLER = """
+import os, sys
+real, calls, kill_at = os.replace, [0], int(sys.argv[1])
+def replace(a, b):
+    if calls[0] == kill_at:
+        os._exit(137)                       # as SIGKILL: no finally, no cleanup, the lock left to the kernel
+    calls[0] += 1
+    return real(a, b)
+os.replace = replace
+from tuner.cli import main
+code = main(sys.argv[2:])
+sys.stderr.write(f"replaces {calls[0]}\\n")
+sys.exit(code)
+"""
+
+
+def _identify_process(kill_at, argv):
+    import subprocess
+    import sys
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    return subprocess.run([sys.executable, "-c", _KILLER, str(kill_at), *map(str, argv)], capture_output=True,
+                          text=True, env=env, timeout=300)
+
+
+def test_a_killed_force_rerun_of_identify_leaves_one_finished_run(inputs, tmp_path):
+    """Finding 5 end to end: `identify --force` killed (os._exit) at points of its writing; the folder then
+    holds one finished run, never result.json of one seed beside summary.md of another, and the next
+    command finishes or forgets the interrupted switch and leaves no temporaries and no lock."""
+    prob, rec = inputs
+    out = tmp_path / "o"
+    base = ["identify", prob, "--out", out, "--quiet", "--jobs", "1", "--backend", "serial"]
+    assert run(base + ["--seed", "1"])[0] == 0
+    total = int(_identify_process(10 ** 6, base + ["--seed", "5", "--force"]).stderr.split("replaces ")[-1])
+    for kill_at in sorted({1, total // 2, total - 4, total - 3, total - 2, total - 1}):
+        p = _identify_process(kill_at, base + ["--seed", "5", "--force"])
+        assert p.returncode == 137, p.stderr
+        code, _, err = run(base + ["--seed", "1"])         # refused: a finished run is there (the old or the new)
+        assert_refused(code, err, "--force")
+        assert finished_run(out), kill_at                  # every file as its manifest records it
+        seed = json.loads((out / "result.json").read_text())["seed"]
+        assert f"seed {seed}" in (out / "summary.md").read_text(), kill_at
+        assert not temporaries(out) and not [n for n in os.listdir(out) if n.startswith(".tuner-")
+                                             and n != MANIFEST_NAME], os.listdir(out)
+        assert run(base + ["--seed", "1", "--force"])[0] == 0     # back to seed 1 for the next kill point

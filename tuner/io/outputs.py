@@ -511,12 +511,26 @@ class RunFolder:
             existed = self.path.exists() or self.path.is_symlink()
         except OSError as exc:              # a name too long even to look at
             raise _oserror(self.path, self.flag, exc) from None
+        if existed and self._lock is None:
+            self._heal()
         try:
             check_dir(self.path, inputs=self.inputs, flag=self.flag, force=self.force, owner=self.owner,
                       finished=self.finished, resumable=self.resumable, names=self.names, patterns=self.patterns)
         finally:
             self.created = self.created or (not existed and self.path.is_dir())
         return self
+
+    def _heal(self) -> None:
+        """A switch a kill interrupted is finished (and leftovers removed) before the folder is judged, so
+        even a refused command leaves one complete run there; skipped while another run holds the lock."""
+        names = _entries(self.path) if self.path.is_dir() else []
+        if not any(n == JOURNAL_NAME or _is_own_temporary(n) for n in names):
+            return
+        try:
+            with RunLock(self.path, flag=self.flag) as lock:
+                self.notes += [n for n in (lock.note, recover(self.path)) if n]
+        except TunerInputError:
+            pass                            # in use: judged as it is; the lock's refusal comes at __enter__
 
     def abandon(self) -> None:
         """Before ``__enter__``: a run refused after ``judge()`` removes the folder judge() made (if empty)."""
