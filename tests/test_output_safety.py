@@ -621,3 +621,32 @@ def test_a_killed_force_rerun_of_identify_leaves_one_finished_run(inputs, tmp_pa
         assert not temporaries(out) and not [n for n in os.listdir(out) if n.startswith(".tuner-")
                                              and n != MANIFEST_NAME], os.listdir(out)
         assert run(base + ["--seed", "1", "--force"])[0] == 0     # back to seed 1 for the next kill point
+
+
+def test_a_folder_an_older_tuner_wrote_is_refused_by_name(inputs, tmp_path):
+    """Intended change: a folder of an older tuner (.tuner-owner.json, no manifest) lists no files, so its
+    result.json is not known to be tuner's and is not replaced, --force or not; the message says why."""
+    prob, rec = inputs
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / ".tuner-owner.json").write_text(json.dumps({"owner": str(prob)}))
+    (out / "result.json").write_text("{}")
+    before = tree(out)
+    code, _, err = run(["identify", prob, "--out", out, "--quiet", "--force"])
+    assert_refused(code, err, "result.json", "older tuner")
+    assert tree(out) == before
+
+
+def test_an_interrupted_run_keeps_its_checkpoint_claimed_for_resume(tmp_path):
+    """Ctrl-C (or a crash) is not a refusal: the checkpoint the run wrote stays, and the manifest claims it."""
+    out = tmp_path / "o"
+    with pytest.raises(KeyboardInterrupt):
+        with RunFolder(out, names=("result.json", "checkpoint.npz"), command="test"):
+            (out / "checkpoint.npz").write_bytes(b"a checkpoint")
+            raise KeyboardInterrupt
+    assert (out / "checkpoint.npz").read_bytes() == b"a checkpoint"
+    assert "checkpoint.npz" in read_manifest(out)["working"] and not (out / LOCK_NAME).exists()
+    with pytest.raises(KeyboardInterrupt):          # before any checkpoint: nothing is left, not even the folder
+        with RunFolder(tmp_path / "p", names=("result.json",), command="test"):
+            raise KeyboardInterrupt
+    assert not (tmp_path / "p").exists()

@@ -15,9 +15,13 @@ replaces files: tuner writes the files it wrote, and nothing else.
 
 The policy (README, "What tuner trusts"):
 
-- A file is tuner's when the folder's manifest lists it (``files``: name -> sha256 of what the run
-  wrote; ``working``: the checkpoint a run writes while it runs) or, for a checkpoint, when it is a
-  tuner checkpoint by its own header. Everything else in the folder is the user's ("foreign").
+- A file is tuner's when the folder's manifest lists it with what it holds (``files``: name ->
+  sha256 of what the run wrote; one edited since is the user's now) or, for the checkpoint a run
+  writes while it runs (``working``), when it is a regular file with tuner's checkpoint header.
+  Everything else in the folder is the user's ("foreign"), and so is every link and folder.
+  The manifest, ``.tuner-manifest.json``: ``{"format": "tuner-run-folder/1", "run_id", "tuner"
+  (version), "command", "owner" (the problem file), "finished" (UTC), "files", "working"}``, plus
+  ``"running"`` (run id, pid, host, since) while a run owns the folder.
 - A foreign file (or link, or folder) at a name this run would write is refused by name, **even with
   --force**: --force replaces an earlier tuner run, never a file tuner did not write. A non-empty
   folder that is not a run folder (no manifest) is refused without --force, naming what is in it;
@@ -27,9 +31,11 @@ The policy (README, "What tuner trusts"):
 - Kill-safe switch: files are staged in ``.tuner-staging-<run id>/``; the commit writes the journal
   ``.tuner-commit.json`` (the new manifest and what to remove) atomically: before it the folder
   holds the old complete run, after it the new one, and whoever takes the folder's lock next (a
-  rerun, a resume, ``check_dir``) finishes an interrupted switch from the journal before anything
-  else. Leftover staging folders and ``io.atomic`` temporaries (by their name patterns, regular
-  files only, never through a link) are removed at the next run.
+  rerun, a resume, any command writing there) finishes an interrupted switch from the journal before anything
+  else (``RunFolder.judge`` does it too, when the lock is free, so even a command that is then
+  refused leaves one complete run). Leftover staging folders, checkpoint backups and ``io.atomic``
+  temporaries (by their name patterns, regular files only, never through a link) are removed at the
+  next run. Names starting ``.tuner-`` are tuner's own.
 - A run refused while it runs (``TunerInputError``) leaves the folder as it found it: the manifest
   restored, the checkpoint it started removed, the folder removed if the run created it and it is
   empty. An interrupted or crashed run keeps its checkpoint (and the manifest's claim on it) for
@@ -504,7 +510,11 @@ class RunFolder:
         self.stage: Path | None = None
         self.committed: dict | None = None
         self._lock = None
-        self._before = None
+        # what _claim found, so that _undo can put it back: the manifest's text, the checkpoints, their backups
+        self._claimed = False
+        self._before_text: str | None = None
+        self._working_before: set = set()
+        self._backups: dict = {}
 
     def judge(self) -> "RunFolder":
         try:
@@ -565,10 +575,10 @@ class RunFolder:
         kill leaves is known as tuner's); the previous run's files stay listed until the commit."""
         from .atomic import atomic_write_text
         path = self.path / MANIFEST_NAME
-        self._before_text = path.read_text(encoding="utf-8") if read_manifest(self.path) else None
-        self._before = read_manifest(self.path)
+        before = read_manifest(self.path)
+        self._before_text = path.read_text(encoding="utf-8") if before else None
         self._working_before = {n for n in _entries(self.path) if WORKING.match(n)}
-        self._backups = {}
+        self._claimed = True
         for name in sorted(self._working_before):
             if not os.path.islink(self.path / name):        # hard-linked aside: no copy, same file
                 backup = self.path / f"{BACKUP_PREFIX}{self.run_id}-{name}"
@@ -577,7 +587,7 @@ class RunFolder:
                 except OSError:
                     shutil.copy2(self.path / name, backup)
                 self._backups[name] = backup
-        doc = dict(self._before or {"format": MANIFEST_FORMAT, "files": {}, "working": []})
+        doc = dict(before or {"format": MANIFEST_FORMAT, "files": {}, "working": []})
         doc["running"] = {"run_id": self.run_id, "pid": os.getpid(), "host": socket.gethostname(), "since": _now()}
         doc["working"] = sorted(set(doc.get("working", [])) | {"checkpoint.npz"})
         atomic_write_text(path, json.dumps(doc, indent=2))
@@ -617,16 +627,16 @@ class RunFolder:
 
     def _written_by_this_run(self, name: str) -> bool:
         """A checkpoint this run made (new, or replacing the earlier run's: another file than its backup)."""
-        if name not in getattr(self, "_working_before", set()):
+        if name not in self._working_before:
             return True
-        backup = getattr(self, "_backups", {}).get(name)
+        backup = self._backups.get(name)
         try:
             return backup is not None and not os.path.samefile(backup, self.path / name)
         except OSError:
             return False
 
     def _drop_backups(self) -> None:
-        for backup in getattr(self, "_backups", {}).values():
+        for backup in self._backups.values():
             _remove_own(backup)
         self._backups = {}
 
@@ -635,21 +645,22 @@ class RunFolder:
         from .atomic import atomic_write_text
         if self.stage is not None:
             _remove_staging(self.stage)
-        if self._before is not None or hasattr(self, "_before_text"):
-            for name in set(_entries(self.path)) - getattr(self, "_working_before", set()):
+        if self._claimed:
+            for name in set(_entries(self.path)) - self._working_before:
                 if WORKING.match(name):
                     _remove_own(self.path / name)
-            for name, backup in getattr(self, "_backups", {}).items():
+            for name, backup in self._backups.items():
                 if not os.path.lexists(backup):
                     continue
                 if self._written_by_this_run(name) or not os.path.lexists(self.path / name):
                     os.replace(backup, self.path / name)
                 else:               # still the same file (rename of one hard link over another does nothing)
                     _remove_own(backup)
-            if getattr(self, "_before_text", None) is not None:
+            if self._before_text is not None:
                 atomic_write_text(self.path / MANIFEST_NAME, self._before_text)
-            elif hasattr(self, "_before_text"):
+            else:
                 _remove_own(self.path / MANIFEST_NAME)
+            self._claimed = False
 
     def _release(self) -> None:
         if self._lock is not None:
