@@ -157,7 +157,7 @@ def _must_refuse(out: Path, lay: dict, planted: dict) -> bool:
         return True
     if lay["force"]:
         return False
-    if manifest is not None and "result.json" in manifest.get("files", {}):
+    if manifest is not None and manifest.get("files"):        # any committed run is a finished result
         return True
     foreign = [n for n in planted if not n.startswith(".")]
     return manifest is None and bool(foreign)

@@ -650,3 +650,20 @@ def test_an_interrupted_run_keeps_its_checkpoint_claimed_for_resume(tmp_path):
         with RunFolder(tmp_path / "p", names=("result.json",), command="test"):
             raise KeyboardInterrupt
     assert not (tmp_path / "p").exists()
+
+
+def test_a_rerun_writing_other_names_still_needs_force(inputs, tmp_path):
+    """A finished run is any committed run: transmissibility of another recording into the same --out
+    (other plot names) is refused without --force, and with it the earlier plots go, being tuner's."""
+    prob, rec = inputs
+    other = tmp_path / "in" / "other.csv"
+    other.write_bytes(rec.read_bytes())
+    out = tmp_path / "plots"
+    assert run(["transmissibility", rec, "--json", tmp_path / "a.json", "--out", out, "--segment-s", "1"])[0] == 0
+    first = tree(out)
+    argv = ["transmissibility", other, "--json", tmp_path / "b.json", "--out", out, "--segment-s", "1"]
+    assert_refused(*run(argv)[::2], "--force")
+    assert tree(out) == first
+    assert run(argv + ["--force"])[0] == 0
+    assert sorted(read_manifest(out)["files"]) == ["other_transmissibility.png"]
+    assert not (out / "rec_transmissibility.png").exists()

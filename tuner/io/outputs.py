@@ -344,8 +344,10 @@ def judge_folder(path: Path, *, inputs=(), flag: str = "--out", force: bool = Fa
         raise TunerInputError(f"holds the results of another problem ({recorded})", source=str(path), where=flag,
                               fix="give this run its own --out folder (or a different [problem] name), or add "
                                   "--force to replace them")
-    if manifest and finished in manifest["files"] and not force and not resumable:
-        raise TunerInputError(f"holds a finished result ({path / finished}, run {manifest.get('run_id')} of "
+    # any committed run is a finished result (not one name: another run's files may differ, e.g. its plots)
+    if manifest and manifest["files"] and not force and not resumable:
+        shown = finished if finished in manifest["files"] else sorted(manifest["files"])[0]
+        raise TunerInputError(f"holds a finished result ({path / shown}, run {manifest.get('run_id')} of "
                               f"{manifest.get('finished', '?')})", source=str(path), where=flag,
                               fix="add --force to replace it, or give another --out folder")
 
