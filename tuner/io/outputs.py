@@ -328,12 +328,13 @@ def judge_folder(path: Path, *, inputs=(), flag: str = "--out", force: bool = Fa
         foreign = [n for n in foreign if not WORKING.match(n) or os.path.islink(path / n)]
     clash = _collisions(foreign, set(names), patterns)
     if clash:
-        raise TunerInputError(f"holds {_shown(clash, path)}, at a name this run writes, which tuner did not write "
-                              "(no manifest of a tuner run lists it" + ("; an older tuner wrote this folder without one"
-                                                                          if legacy else "") + "); tuner never "
-                              "replaces or removes a file it did not write, not even with --force",
+        one = len(clash) == 1
+        raise TunerInputError(f"holds {_shown(clash, path)}, at {'a name' if one else 'names'} this run writes, "
+                              f"which tuner did not write (no manifest of a tuner run lists {'it' if one else 'them'}"
+                              + ("; an older tuner wrote this folder without one" if legacy else "") + "); tuner "
+                              "never replaces or removes a file it did not write, not even with --force",
                               source=str(path), where=flag,
-                              fix=f"move {clash[0]} out of the folder, or give {flag} a new folder")
+                              fix=f"move {clash[0] if one else 'them'} out of the folder, or give {flag} a new folder")
     if manifest is None and foreign and not force:
         raise TunerInputError(f"is not empty and is not a tuner run folder: it holds {_shown(foreign, path)}",
                               source=str(path), where=flag,
