@@ -667,3 +667,16 @@ def test_a_rerun_writing_other_names_still_needs_force(inputs, tmp_path):
     assert run(argv + ["--force"])[0] == 0
     assert sorted(read_manifest(out)["files"]) == ["other_transmissibility.png"]
     assert not (out / "rec_transmissibility.png").exists()
+
+
+def test_a_file_output_removes_what_a_killed_write_of_it_left(inputs, tmp_path):
+    """simulate --out x.csv killed mid-write leaves .x.csv.tmp-XXXXXXXX.csv; the next write of x.csv
+    removes it (only that name's temporaries, only regular files: a link by that name stays)."""
+    prob, rec = inputs
+    out = tmp_path / "x.csv"
+    (tmp_path / ".x.csv.tmp-0123abcd.csv").write_text("half")
+    (tmp_path / ".y.csv.tmp-0123abcd.csv").write_text("another file's")
+    (tmp_path / ".x.csv.tmp-89abcdef.csv").symlink_to(rec)
+    assert run(["simulate", rec, "--out", out])[0] == 0
+    assert sorted(n for n in os.listdir(tmp_path) if n.startswith(".")) == [".x.csv.tmp-89abcdef.csv",
+                                                                            ".y.csv.tmp-0123abcd.csv"]

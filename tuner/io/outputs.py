@@ -166,7 +166,19 @@ def check_file(path, *, inputs=(), flag: str, force: bool = False) -> Path:
         raise TunerInputError("exists already; tuner does not overwrite results unasked", source=str(path),
                               where=flag, fix="add --force to replace it, or give another file name")
     _probe(parent, path.name, flag, path)
+    _remove_temporaries_of(path)
     return path
+
+
+def _remove_temporaries_of(path: Path) -> None:
+    """What a killed write of ``path`` left beside it: io.atomic temporaries of exactly this name (regular
+    files; a link by that name is left, never followed)."""
+    own = re.compile(rf"^\.{re.escape(path.name)}\.tmp-[0-9a-f]{{8}}{re.escape(path.suffix)}$")
+    parent = path.parent if str(path.parent) else Path(".")
+    for name in _entries(parent):
+        if own.match(name) and _is_regular(parent / name):
+            with contextlib.suppress(OSError):
+                os.unlink(parent / name)
 
 
 def _make_dir(path: Path, flag: str) -> None:
