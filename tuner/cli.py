@@ -496,12 +496,7 @@ def _metrics(args):
 
 
 def _transmissibility(args):
-    from .io.recording import read_as_list
-    from .io.atomic import atomic_write_text
-    from .io.load import load_recording
     from .io.outputs import RunFolder, check_file, input_files
-    from .signals.transmissibility import DEFAULT_SEGMENT_S, analyse_transmissibility, report_dict
-    from .signals.transmissibility_plot import plot_transmissibility
 
     inputs = input_files([*args.files, args.map], maps=[args.map])
     check_file(args.json, inputs=inputs, flag="--json", force=args.force)
@@ -512,10 +507,10 @@ def _transmissibility(args):
     with folder or contextlib.nullcontext():
         if folder:
             _say_notes(folder)
-        return _transmissibility_run(args, inputs, plots, folder)
+        return _transmissibility_run(args, plots, folder)
 
 
-def _transmissibility_run(args, inputs, plots, folder):
+def _transmissibility_run(args, plots, folder):
     from .io.recording import read_as_list
     from .io.atomic import atomic_write_text
     from .io.load import load_recording
@@ -610,12 +605,7 @@ def _sensitivity(args):
 
 
 def _diagnose(args):
-    from .io.recording import read_as_list
-    from .analysis.diagnosis import DiagnosisOptions, run_diagnosis
     from .effects import EFFECT_NAMES
-    from .io.atomic import atomic_write_text
-    from .io.load import load_recordings
-
     from .effects.faults import FAULT_NAMES
     if args.effects:
         unknown = [e for e in args.effects if e not in EFFECT_NAMES + FAULT_NAMES]
