@@ -539,18 +539,20 @@ def _damaged_vlen_attribute(path):
 
 
 def test_memory_fence_bounds_what_a_damaged_hdf5_asks_of_malloc(tmp_path):
-    """Peak resident memory of a fresh process reading the file, with TUNER_MAX_BYTES = 64 MiB:
-    under 400 MiB (the fence is the process size + 64 MiB + 512 MiB of slack), where the library
-    alone asked for 768 MiB."""
+    """Growth of the peak resident memory of a fresh process while it reads the file, with
+    TUNER_MAX_BYTES = 64 MiB: under 600 MiB (the fence is the process size + 64 MiB + 512 MiB of
+    slack), where the library alone asked for 768 MiB. Growth, not the peak itself: what the process
+    holds before the read (imports, numba) differs from host to host and under a loaded test run."""
     import subprocess
     import sys
     path = _damaged_vlen_attribute(tmp_path / "rec.h5")
     code = ("import resource, sys\nfrom tuner.io import load_recording\nbefore = resource.getrlimit(resource.RLIMIT_AS)\n"
+            "start = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
             "try:\n    load_recording(sys.argv[1])\nexcept Exception as err:\n    print(type(err).__name__)\n"
             "assert resource.getrlimit(resource.RLIMIT_AS) == before\n"
-            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss // 1024)\n")
+            "print((resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - start) // 1024)\n")
     env = {**__import__("os").environ, "PYTHONPATH": str(ROOT), "TUNER_MAX_BYTES": "64MiB"}
     done = subprocess.run([sys.executable, "-c", code, str(path)], capture_output=True, text=True, timeout=120, env=env)
     assert done.returncode == 0, done.stderr[-2000:]
-    kind, peak_mib = done.stdout.split()
-    assert kind == "RecordingError" and int(peak_mib) < 400, done.stdout
+    kind, growth_mib = done.stdout.split()
+    assert kind == "RecordingError" and int(growth_mib) < 600, done.stdout
