@@ -88,8 +88,11 @@ def test_accuracy_check_detects_a_coarse_step():
     base = recs.get("highway_85kmh", next(iter(recs.values())))[: int(2 * FS_HZ)]
     p = seat.parameter_matrix()
     ref = simulate_seat_reference(p[0], base, FS_HZ)
-    coarse = simulate_seat(p, base, FS_HZ, max_step_s=5e-3)
-    assert rel_rms(coarse["seat_acc"][0], ref["seat_acc"]) > 1e-3
+    coarse, _ = _raw_kernel(p, base, max_step_s=5e-3)
+    assert rel_rms(coarse, ref["seat_acc"]) > 1e-3
+    # the simulator's own step-doubling check sees it too and integrates this set at a finer step
+    checked = simulate_seat(p, base, FS_HZ, max_step_s=5e-3)
+    assert checked.substeps[0] > 1 and rel_rms(checked["seat_acc"][0], ref["seat_acc"]) < 1e-3
 
 
 # --- determinism ---------------------------------------------------------------------------------
@@ -149,11 +152,11 @@ def test_unstable_sets_are_flagged_nan_and_do_not_disturb_the_batch():
         np.testing.assert_array_equal(r[name][keep], reference[name], err_msg=name)
 
 
-def _raw_kernel(params, base):
-    """The kernel without the simulator's stability guard, at the default step."""
+def _raw_kernel(params, base, max_step_s=MAX_STEP_S):
+    """The kernel without the simulator's stability guard and accuracy check, at the default step."""
     coef = np.ascontiguousarray(seat.derived_coefficients(params))
     dt = 1.0 / FS_HZ
-    n_sub = max(1, math.ceil(dt / MAX_STEP_S - 1e-9))
+    n_sub = max(1, math.ceil(dt / max_step_s - 1e-9))
     n = len(coef)
     out = np.empty((2, n, base.size))
     want = np.array([True, False, False, True, False])          # seat_acc, damper_force

@@ -15,7 +15,13 @@ class Response:
     beyond the limit, or diverged: states went non-finite); its outputs are NaN. ``step_ratio``: h x
     the fastest rate estimate [-] (before or, for models with a running estimate, during the run; None
     if the model has no estimate). ``step_s``: the RK4 step h [s]; ``time``: output sample times [s];
-    ``units``: output name -> SI unit."""
+    ``units``: output name -> SI unit.
+
+    Accuracy (``tuner.simulation.step``): ``contract`` states what every valid set meets;
+    ``inaccurate[i]``: set i could not be brought within it at an acceptable cost (also counted in
+    ``unstable``, outputs NaN); ``substeps[i]``: the RK4 sub-steps per output sample set i was integrated
+    with (the caller's, or more where the contract needed them); ``error_estimate[i]``: its step-doubling
+    estimate of the relative RMS error (worst output; NaN where the error bound made a check needless)."""
 
     time: np.ndarray
     outputs: dict
@@ -25,6 +31,10 @@ class Response:
     step_s: float
     fs_hz: float = float("nan")
     units: dict = field(default_factory=dict)
+    inaccurate: np.ndarray | None = None
+    substeps: np.ndarray | None = None
+    error_estimate: np.ndarray | None = None
+    contract: str = ""
 
     def __getitem__(self, name: str) -> np.ndarray:
         try:

@@ -1,26 +1,88 @@
-"""The one step rule and the one stability check of every generated kernel.
+"""The one step rule, the one stability check and the one accuracy contract of every generated kernel.
 
 Step: classical RK4 at h = dt / n_sub with n_sub = ceil(dt / max_step - 1e-9) sub-steps per output
 sample, so every sample instant is a step boundary (the 1e-9 keeps dt = k max_step at k sub-steps).
+``max_step_s`` is the caller's *largest* step: a set may be integrated at a finer one (below).
 
 Stability: RK4's limit on the negative real axis is h lambda = 2.785; a set whose h x (fastest rate
-estimate) exceeds STABILITY_LIMIT = 2.5, whose estimate is not finite, whose coefficients the model
-rejects, or whose states went non-finite during the run (divergence the estimate missed) is
-unstable: flagged, its outputs NaN, counted as failed by the problems.
+estimate) exceeds STABILITY_LIMIT = 2.5 at the finest step it may use, whose estimate is not finite,
+whose coefficients the model rejects, or whose states went non-finite during the run (divergence the
+estimate missed) is unstable: flagged, its outputs NaN, counted as failed by the problems.
+
+Accuracy contract (``CONTRACT``): every output of every set returned as valid is within
+CONTRACT_RMS = 0.5 % RMS (RMS of the error over the RMS of the output, per set and output) of the
+converged solution of the same equations and the same input. Stable is not accurate: RK4 is stable up
+to h x rate = 2.785 but its error per step at h |lambda| = z is (measured, ``tests/test_accuracy_contract``):
+
+    z          0.1      0.25     0.5      0.75     0.9      1.0      1.25
+    real axis  8e-8     8e-6     2.4e-4   1.8e-3   4.3e-3   7.1e-3   2.1e-2   (of the state)
+    imag. axis 8e-8     8e-6     2.6e-4   2.0e-3   4.9e-3   8.3e-3   2.5e-2   (phase and amplitude)
+
+about z^5 / 120, and on a lightly damped mode it accumulates over the mode's memory (1/(zeta |lambda|)
+or the record), so no bound on z alone keeps an undamped mode within the contract on a long record
+(the stiff undamped seat of issue 28, K_s1 = 1e7 N/m, m = 20 kg, C_s = F_0 = 0, was 35-75 % off at
+z = 0.89). Hence the rule, per set:
+
+1. sets with h x rate > ACCURACY_LIMIT = 1.0 (per-step error 0.7-0.8 %) are run at n_sub x
+   ceil(ratio / ACCURACY_LIMIT) sub-steps before anything else (models with a running estimate: run
+   again once their worst ratio is known);
+2. a set whose error bound (per-step error z^5/120 x number of steps) exceeds CHECK_SHARE of the
+   contract is *verified* by step doubling: the same rows run at 2h (h/2 if n_sub is odd or 2h would
+   not be stable), Richardson's estimate |y_h - y_2h| / 15 (resp. |y_h - y_h/2| x 16/15) must be within
+   VERIFY_RMS = CONTRACT_RMS / 2 (a factor 2 for the estimate's own error outside the asymptotic
+   range); sets that pass keep their numbers bit for bit;
+3. a set that fails is refined by the factor its estimate asks for (error ~ h^4) and verified again
+   against its previous run, until it passes or would need more than MAX_REFINE = 32 x the caller's
+   sub-steps: then it is *inaccurate*: flagged (``Response.inaccurate``, and ``unstable`` so that every
+   consumer counts it as failed), its outputs NaN. Never a silent wrong answer.
+
+Sets that already meet the contract at the caller's step are run exactly as before (same kernel, same
+step, same arithmetic): their numbers do not move.
+
+Cost: before any work, the planned set-sub-steps (sets x (samples - 1) x sub-steps per sample) are
+compared with ``max_work()`` = $TUNER_MAX_WORK or DEFAULT_MAX_WORK = 1e10 (about 100 s of one core for the
+seat kernel); more raises ``SimulationCostError`` naming the numbers and the fix. Refinements that would
+pass the limit are not run: their sets come back inaccurate.
 """
 from __future__ import annotations
 
 import math
+import os
 
+import numba as nb
 import numpy as np
 
+from ..errors import TunerInputError
+
 STABILITY_LIMIT = 2.5
+ACCURACY_LIMIT = 1.0
+CONTRACT_RMS = 5e-3
+VERIFY_RMS = 0.5 * CONTRACT_RMS
+CHECK_SHARE = 0.1
+MAX_REFINE = 32
+DEFAULT_MAX_WORK = 1e10
+CONTRACT = (f"every output within {100 * CONTRACT_RMS:g} % RMS of the converged solution (sets with a large "
+            f"step ratio verified by step doubling; sets that cannot meet it within {MAX_REFINE}x the sub-steps "
+            "are flagged inaccurate, outputs NaN)")
+
+
+class SimulationCostError(TunerInputError):
+    """A simulation whose planned work is beyond the cost limit, refused before any work."""
 
 
 def substeps(fs_hz: float, max_step_s: float) -> tuple[int, float]:
     """(n_sub, h [s]) for output samples at ``fs_hz`` and a largest step ``max_step_s``."""
+    if not (fs_hz > 0 and math.isfinite(fs_hz)):
+        raise SimulationCostError(f"sampling rate {fs_hz!r} Hz cannot be simulated", fix="give a positive, finite fs_hz")
+    if not (max_step_s > 0 and math.isfinite(max_step_s)):
+        raise SimulationCostError(f"largest step {max_step_s!r} s cannot be used", fix="give a positive, finite max_step_s")
     dt = 1.0 / fs_hz
-    n_sub = max(1, math.ceil(dt / max_step_s - 1e-9))
+    ratio = dt / max_step_s - 1e-9
+    if not ratio < 2 ** 62:
+        raise SimulationCostError(f"{ratio:.3g} RK4 sub-steps per output sample (sample interval {dt:.3g} s, "
+                                  f"largest step {max_step_s:.3g} s) cannot be run",
+                                  fix="check max_step_s and the sampling rate (both in SI units)")
+    n_sub = max(1, math.ceil(ratio))
     return n_sub, dt / n_sub
 
 
@@ -29,12 +91,94 @@ def too_fast(ratio: np.ndarray) -> np.ndarray:
     return ~(ratio <= STABILITY_LIMIT)
 
 
+def max_work() -> float:
+    """The cost limit [set-sub-steps per simulate call]: $TUNER_MAX_WORK, else DEFAULT_MAX_WORK."""
+    text = os.environ.get("TUNER_MAX_WORK")
+    if not text:
+        return DEFAULT_MAX_WORK
+    try:
+        value = float(text)
+    except ValueError:
+        raise TunerInputError(f"TUNER_MAX_WORK={text!r} is not a number", fix="set it to e.g. 1e10, or unset it") from None
+    if not value > 0:
+        raise TunerInputError(f"TUNER_MAX_WORK={text!r} must be positive", fix="set it to e.g. 1e10, or unset it")
+    return value
+
+
+def check_cost(n_sets: int, n_t: int, n_sub: np.ndarray | int, h: float, limit: float | None = None) -> float:
+    """The planned work (sets x (samples - 1) x sub-steps); raises SimulationCostError beyond ``limit``."""
+    limit = max_work() if limit is None else float(limit)
+    steps = max(n_t - 1, 0)
+    work = float(np.sum(np.broadcast_to(np.asarray(n_sub, dtype=float), (n_sets,)))) * steps
+    if work > limit:
+        raise SimulationCostError(
+            f"simulation refused before any work: {n_sets} sets x {steps} samples x "
+            f"{float(np.max(n_sub)):.3g} RK4 sub-steps per sample (step {h:.3g} s) = {work:.3g} set-sub-steps, "
+            f"beyond the limit of {limit:.3g}",
+            fix="use a larger max_step_s or a lower sampling rate (SI units: s and Hz), fewer sets or a shorter "
+                "record; or raise the limit with the environment variable TUNER_MAX_WORK")
+    return work
+
+
+def refine_factor(ratio: np.ndarray) -> np.ndarray:
+    """Sub-step multiplier per row that brings h x rate within ACCURACY_LIMIT (1 where it already is,
+    or where the ratio is not a number: those are rejected elsewhere)."""
+    with np.errstate(invalid="ignore", over="ignore"):
+        f = np.ceil(np.asarray(ratio, dtype=float) / ACCURACY_LIMIT)
+    return np.where(np.isfinite(f) & (f > 1), f, 1).astype(np.int64)
+
+
+def needs_check(ratio: np.ndarray | None, n_steps: int) -> np.ndarray | bool:
+    """Rows whose error bound (per-step error (h rate)^5 / 120 x steps) is beyond CHECK_SHARE of the
+    contract, and every row of a model without an estimate."""
+    if ratio is None:
+        return True
+    with np.errstate(invalid="ignore", over="ignore"):
+        return ~(np.asarray(ratio, dtype=float) ** 5 / 120.0 * n_steps <= CHECK_SHARE * CONTRACT_RMS)
+
+
+def relative_rms(a: np.ndarray, b: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
+    """The largest over outputs of RMS(a - b) / RMS(a), per set, of (n_out, N, T) arrays (a's rows
+    ``rows`` against b's rows in order, if given); 0 where they are equal, inf where not finite.
+    One pass without temporaries (``a`` may be the whole batch)."""
+    rows = np.arange(b.shape[1]) if rows is None else np.asarray(rows, dtype=np.int64)
+    if a.shape[0] == 0:
+        return np.zeros(rows.size)
+    return _relative_rms(np.ascontiguousarray(a), rows, np.ascontiguousarray(b))
+
+
+@nb.njit(cache=True, nogil=True)
+def _relative_rms(a, rows, b):
+    n_out, n_t = a.shape[0], a.shape[2]
+    n = rows.size
+    worst = np.zeros(n)
+    for s in range(n_out):
+        for i in range(n):
+            r = rows[i]
+            d2 = 0.0
+            a2 = 0.0
+            for k in range(n_t):
+                d = a[s, r, k] - b[s, i, k]
+                d2 += d * d
+                a2 += a[s, r, k] * a[s, r, k]
+            if d2 == 0.0:
+                e = 0.0
+            elif np.isfinite(d2) and np.isfinite(a2) and a2 > 0.0:
+                e = np.sqrt(d2 / a2)
+            else:
+                e = np.inf
+            if not e <= worst[i]:
+                worst[i] = e
+    return worst
+
+
 def static_check(model, coef: np.ndarray, constants: tuple, h: float):
     """(ratio (N,) or None, rejected (N,) bool) before the run: the model's own validity check and,
-    if it has a state-independent rate estimate, h x that rate against the limit."""
+    if it has a state-independent rate estimate, h x that rate against the limit, at the finest step
+    (h / MAX_REFINE) the set may be refined to."""
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         rejected = np.asarray(model.invalid(coef), dtype=bool)
         if model.fastest_rate is None:
             return None, rejected
         ratio = h * np.asarray(model.fastest_rate(coef, constants), dtype=float)
-    return ratio, rejected | ~np.isfinite(ratio) | (ratio > STABILITY_LIMIT)
+    return ratio, rejected | ~np.isfinite(ratio)
