@@ -124,3 +124,132 @@ def test_sigint_is_honoured_within_a_second_or_two():
         timer.cancel()
         signal.signal(signal.SIGINT, previous)
     assert waited < 2.5, f"KeyboardInterrupt {waited:.2f} s after SIGINT"
+
+
+# --- every model against scipy's DOP853 on 1000 random legal sets, stiff corners included ----------
+#
+# Truth: the model's own rhs (the same equations; what is under test is the integration) integrated by
+# DOP853 at rtol 1e-10 over all sets of a group at once: a numba loop evaluates the rhs of every set of
+# the stacked state (n_sets, n_states), so a group of sets costs one ODE solve. Groups are sets of one
+# sub-step count (the stiff sets would otherwise set the step of every other).
+
+import numba as nb  # noqa: E402
+from scipy.integrate import solve_ivp  # noqa: E402
+
+from tuner.simulation.cache import kernel_for  # noqa: E402
+
+N_SETS = 1000
+RTOL, ATOL = 1e-10, 1e-14
+_STACKED = {}
+
+
+def _tuple(items):
+    return "(" + "".join(f"{i}, " for i in items) + ")"
+
+
+def stacked_functions(model):
+    """numba (rhs(Y, U, C, K, D), outputs(Y, U, C, K, O)) of ``model`` over stacked sets, from the
+    rhs and outputs functions its generated kernel module inlines."""
+    if model.name in _STACKED:
+        return _STACKED[model.name]
+    glob = dict(kernel_for(model).py_func.__globals__)
+    ns, ni, nc, nk, no = (len(model.states), len(model.inputs), len(model.coefficients), len(model.constants),
+                          len(model.outputs))
+    args = (f"{_tuple(f'Y[j, {i}]' for i in range(ns))}, {_tuple(f'U[j, {i}]' for i in range(ni))}, "
+            f"{_tuple(f'C[j, {i}]' for i in range(nc))}, {_tuple(f'K[{i}]' for i in range(nk))}")
+    src = (f"def stacked_rhs(Y, U, C, K, D):\n    for j in range(Y.shape[0]):\n        r = _rhs({args})\n"
+           + "".join(f"        D[j, {i}] = r[{i}]\n" for i in range(ns))
+           + f"\ndef stacked_out(Y, U, C, K, O):\n    for j in range(Y.shape[0]):\n        r = _outputs({args})\n"
+           + "".join(f"        O[{i}, j] = r[{i}]\n" for i in range(no)))
+    exec(compile(src, f"<stacked {model.name}>", "exec"), glob)
+    _STACKED[model.name] = (nb.njit(glob["stacked_rhs"]), nb.njit(glob["stacked_out"]))
+    return _STACKED[model.name]
+
+
+def truth(model, coef, constants, input_at, t_eval, rows):
+    """{output: (len(rows), T)} of ``rows`` by DOP853; ``input_at(t, rows) -> (len(rows), n_inputs)``."""
+    rhs, out_fn = stacked_functions(model)
+    c = np.ascontiguousarray(coef[rows])
+    k = np.array(constants, dtype=float) if constants else np.zeros(1)
+    m, ns = len(rows), len(model.states)
+    d = np.empty((m, ns))
+
+    def f(t, y):
+        rhs(y.reshape(m, ns), input_at(t, rows), c, k, d)
+        return d.ravel().copy()
+
+    sol = solve_ivp(f, (t_eval[0], t_eval[-1]), np.zeros(m * ns), method="DOP853", rtol=RTOL, atol=ATOL,
+                    t_eval=t_eval, max_step=t_eval[1] - t_eval[0])
+    assert sol.success, sol.message
+    o = np.empty((len(model.outputs), m))
+    res = np.empty((len(model.outputs), m, t_eval.size))
+    for q, t in enumerate(t_eval):
+        out_fn(np.ascontiguousarray(sol.y[:, q].reshape(m, ns)), input_at(t, rows), c, k, o)
+        res[:, :, q] = o
+    return {name: res[i] for i, name in enumerate(model.outputs)}
+
+
+def check_against_truth(model, coef, constants, response, input_at, group=100):
+    """Every set ``response`` returns as valid is within the contract of DOP853 on every output it
+    returned; returns (n_valid, n_flagged, worst error over the valid sets)."""
+    valid = np.flatnonzero(~response.unstable)
+    t_eval = response.time
+    worst = 0.0
+    order = valid[np.lexsort((coef[valid, 0], response.substeps[valid]))]
+    for a in range(0, order.size, group):
+        rows = order[a:a + group]
+        ref = truth(model, coef, constants, input_at, t_eval, rows)
+        for name, arr in response.outputs.items():
+            got = arr[rows]
+            err = np.sqrt(np.mean((got - ref[name]) ** 2, axis=1) / np.mean(ref[name] ** 2, axis=1))
+            bad = ~(err <= CONTRACT_RMS)
+            assert not bad.any(), (f"{model.name} {name}: sets {rows[bad][:5]} off by {err[bad][:5]} "
+                                   f"(sub-steps {response.substeps[rows[bad]][:5]}, estimates "
+                                   f"{response.error_estimate[rows[bad]][:5]})")
+            worst = max(worst, float(err.max(initial=0.0)))
+    return valid.size, int(response.unstable.sum()), worst
+
+
+def log_uniform(rng, lo, hi, n):
+    return np.exp(rng.uniform(np.log(lo), np.log(hi), n))
+
+
+def linear_input(base, fs_hz):
+    grid = np.arange(base.size) / fs_hz
+
+    def at(t, rows):
+        return np.full((len(rows), 1), np.interp(t, grid, base))
+    return at
+
+
+def seat_sets(rng, n):
+    """Log-uniform over the legal ranges (``tuner.problems.physical.SEAT``, zero lower bounds replaced
+    by small positive values), 10 % of the damping and friction exactly zero, and the corners: stiffest
+    spring with the lightest mass and no damping, the stiffest bushing chain, the defaults."""
+    ranges = {"m": (1.0, 1000.0), "K_s1": (1e2, 1e7), "K_s3": (1e3, 1e12), "K_b1": (1e3, 1e9), "K_b2": (1e3, 1e9),
+              "C_s": (1.0, 1e5), "C_1": (1.0, 1e5), "C_2": (1.0, 1e5), "F_0": (0.1, 1e4)}
+    p = np.column_stack([log_uniform(rng, *ranges[name], n) for name in seat.PARAMETER_NAMES])
+    for name in ("C_s", "F_0"):
+        p[rng.random(n) < 0.1, seat.PARAMETER_NAMES.index(name)] = 0.0
+    corners = [dict(K_s1=1e7, m=20, C_s=0, F_0=0), dict(K_s1=1e7, m=1, C_s=0, F_0=0, K_s3=1e12),
+               dict(K_s1=1e7, m=1, C_s=0, F_0=0, K_b1=1e9, K_b2=1e9, C_1=1e5, C_2=1e5),
+               dict(m=1, C_s=0, F_0=0), dict(K_b1=1e9, K_b2=1e9, C_1=1, C_2=1), {}]
+    p[:len(corners)] = np.vstack([seat.parameter_matrix(c) for c in corners])
+    return p
+
+
+RESULTS = {}
+
+
+def test_seat_001_against_dop853():
+    rng = np.random.default_rng(2801)
+    base = band_noise(1.0, 2.0, seed=2802, band=(0.5, 60.0))
+    p = seat_sets(rng, N_SETS)
+    outputs = tuple(seat.OUTPUTS)
+    with np.errstate(all="ignore"):
+        r = simulate_seat(p, base, FS_HZ, outputs=outputs)
+    coef = seat.derived_coefficients(p)
+    RESULTS["seat"] = check_against_truth(seat.MODEL, coef, (1.0 / seat.FRICTION_WIDTH_M_S,), r,
+                                          linear_input(base, FS_HZ))
+    assert not r.unstable[0] and not r.unstable[-1]        # the stiff undamped corner and the defaults
+    print(RESULTS["seat"])

@@ -16,8 +16,8 @@ import numpy as np
 
 from .cache import kernel_for
 from .response import Response
-from .step import (CONTRACT, MAX_REFINE, STABILITY_LIMIT, VERIFY_RMS, check_cost,
-                   needs_check, refine_factor, relative_rms, static_check, substeps, too_fast)
+from .step import (CONTRACT, MAX_REFINE, VERIFY_RMS, check_cost,
+                   refine_factor, relative_rms, static_check, substeps, too_fast)
 from .step import max_work as cost_limit
 
 _NO_INDEX = np.zeros(1, dtype=np.int64)
@@ -168,16 +168,7 @@ class _Plan:
         self.run_groups(batch, np.flatnonzero(active))
         if batch.model.running_rate:
             self._refine_running(batch, active)
-        self._verify(batch, ratio)
-
-    def _own_ratio(self, ratio):
-        """h x rate at each set's own step (the estimate before the run, or the running one)."""
-        if ratio is None and not self.running:
-            return None                    # no estimate at all: every set is verified
-        own = self.worst.copy()
-        if ratio is not None:
-            own = np.maximum(own, ratio * self.base / self.n_sub)
-        return own
+        self._verify(batch)
 
     def _refine_running(self, batch, active):
         # the running estimate is known only after the run: sets beyond the accuracy limit run again
@@ -195,54 +186,47 @@ class _Plan:
         self.inaccurate[rows[~ok]] = True
         self.run_groups(batch, rows[ok])
 
-    def _verify(self, batch, ratio):
-        """Step doubling on every set whose error bound is not small enough (``step.needs_check``)."""
-        own = self._own_ratio(ratio)
+    def _verify(self, batch):
+        """Step halving on every set that ran: rate estimates are not bounds (the seat's ignores the cubic
+        spring's tangent, the effects' add what in truth stiffens one mode twice), so none is trusted
+        to skip it."""
         usable = ~(self.rejected | self.inaccurate) & (self.fin == 0.0)
-        check = usable & needs_check(own, (batch.n_t - 1) * self.n_sub)
-        rows = np.flatnonzero(check)
-        for k in np.unique(self.n_sub[rows]):
-            sel = rows[self.n_sub[rows] == k]
-            stable = True if own is None else 2 * own[sel] <= STABILITY_LIMIT
-            coarse_ok = np.broadcast_to((k % 2 == 0) & stable, sel.shape)
-            for use_coarse in (True, False):
-                part = sel[coarse_ok == use_coarse]
-                if part.size:
-                    self._check(batch, part, int(k), use_coarse)
+        self._verify_rows(batch, np.flatnonzero(usable))
 
-    def _check(self, batch, rows, k, coarse):
-        other_k = k // 2 if coarse else 2 * k
-        if not (batch.affordable(rows.size, other_k) and batch.stages(other_k) is not None):
+    def _verify_rows(self, batch, rows):
+        """Each row's result against a run at twice its sub-steps; a row that fails moves to the finer
+        level its estimate asks for (the h/2 run itself when that is 2x) and is verified there."""
+        while rows.size:
+            later = []
+            for k in np.unique(self.n_sub[rows]):
+                later.append(self._halve(batch, rows[self.n_sub[rows] == k], int(k)))
+            rows = np.concatenate(later)
+
+    def _halve(self, batch, rows, k):
+        """Verify ``rows`` (all at ``k`` sub-steps) against 2k; returns the rows refined, to verify again."""
+        if not (batch.affordable(rows.size, 2 * k) and batch.stages(2 * k) is not None):
             self.inaccurate[rows] = True
-            return
-        other = batch.run(rows, other_k)
-        if coarse:
-            err = relative_rms(self.out, other[0], rows) / 15.0     # the 2h run's error is 16x, the difference 15x
-        else:
-            # h/2 is 16x better: the difference is ours (normalised by our RMS, as everywhere)
-            err = relative_rms(self.out, other[0], rows) * 16.0 / 15.0
-        err[other[2] != 0.0] = np.inf
+            return rows[:0]
+        out, worst, fin = batch.run(rows, 2 * k)
+        # the difference to h/2 is (16/15 of) the error at h if RK4 converges at 4th order; measured on
+        # non-smooth sets (friction, damper switch) it is never below 0.65 of it (step.VERIFY_RMS)
+        err = relative_rms(self.out, out, rows) * 16.0 / 15.0
+        err[fin != 0.0] = np.inf
         self.error[rows] = err
         bad = ~(err <= VERIFY_RMS)
-        self._refine_failed(batch, rows[bad], err[bad], self.out[:, rows[bad]])
-
-    def _refine_failed(self, batch, rows, err, previous):
-        """Refine by the factor the estimate asks for (error ~ h^4), verify against the previous run."""
-        while rows.size:
-            f = _factor_for(err)
-            over = self.n_sub[rows] * f > MAX_REFINE * self.base
-            self.inaccurate[rows[over]] = True
-            rows, err, previous, f = rows[~over], err[~over], previous[:, ~over], f[~over]
-            self.n_sub[rows] *= f
-            self._refine_rows(batch, rows)
-            ran = ~self.inaccurate[rows]
-            rows, previous, f = rows[ran], previous[:, ran], f[ran]
-            now = self.out[:, rows]
-            err = relative_rms(now, previous) / (f.astype(float) ** 4 - 1.0)
-            err[self.fin[rows] != 0.0] = np.inf
-            self.error[rows] = err
-            bad = ~(err <= VERIFY_RMS)
-            rows, err, previous = rows[bad], err[bad], now[:, bad]
+        f = _factor_for(err[bad])
+        over = k * f > MAX_REFINE * self.base
+        self.inaccurate[rows[bad][over]] = True
+        keep = np.flatnonzero(bad)[~over]
+        f = f[~over]
+        halved = keep[f == 2]                       # the h/2 run is the next candidate: already there
+        self.n_sub[rows[halved]] = 2 * k
+        self._store(rows[halved], (out[:, halved], worst[halved], fin[halved]))
+        finer = rows[keep[f > 2]]
+        self.n_sub[finer] = k * f[f > 2]
+        self._refine_rows(batch, finer)
+        again = rows[keep]
+        return again[~self.inaccurate[again]]
 
     def response(self, batch, ratio, wanted, fs_hz, params, model):
         unstable = self.rejected | self.inaccurate | (self.fin != 0.0)

@@ -57,8 +57,7 @@ from ..errors import TunerInputError
 STABILITY_LIMIT = 2.5
 ACCURACY_LIMIT = 1.0
 CONTRACT_RMS = 5e-3
-VERIFY_RMS = 0.5 * CONTRACT_RMS
-CHECK_SHARE = 0.1
+VERIFY_RMS = 0.6 * CONTRACT_RMS
 MAX_REFINE = 32
 DEFAULT_MAX_WORK = 1e10
 CONTRACT = (f"every output within {100 * CONTRACT_RMS:g} % RMS of the converged solution (sets with a large "
@@ -126,15 +125,6 @@ def refine_factor(ratio: np.ndarray) -> np.ndarray:
     with np.errstate(invalid="ignore", over="ignore"):
         f = np.ceil(np.asarray(ratio, dtype=float) / ACCURACY_LIMIT)
     return np.where(np.isfinite(f) & (f > 1), f, 1).astype(np.int64)
-
-
-def needs_check(ratio: np.ndarray | None, n_steps: int) -> np.ndarray | bool:
-    """Rows whose error bound (per-step error (h rate)^5 / 120 x steps) is beyond CHECK_SHARE of the
-    contract, and every row of a model without an estimate."""
-    if ratio is None:
-        return True
-    with np.errstate(invalid="ignore", over="ignore"):
-        return ~(np.asarray(ratio, dtype=float) ** 5 / 120.0 * n_steps <= CHECK_SHARE * CONTRACT_RMS)
 
 
 def relative_rms(a: np.ndarray, b: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
