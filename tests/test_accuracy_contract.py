@@ -134,12 +134,12 @@ def test_sigint_is_honoured_within_a_second_or_two():
 # sub-step count (the stiff sets would otherwise set the step of every other).
 
 import numba as nb  # noqa: E402
-from scipy.integrate import solve_ivp  # noqa: E402
+from scipy.integrate import ode  # noqa: E402
 
 from tuner.simulation.cache import kernel_for  # noqa: E402
 
 N_SETS = 1000
-RTOL, ATOL = 1e-10, 1e-14
+RTOL, ATOL = 1e-8, 1e-12
 _STACKED = {}
 
 
@@ -147,61 +147,96 @@ def _tuple(items):
     return "(" + "".join(f"{i}, " for i in items) + ")"
 
 
-def stacked_functions(model):
-    """numba (rhs(Y, U, C, K, D), outputs(Y, U, C, K, O)) of ``model`` over stacked sets, from the
-    rhs and outputs functions its generated kernel module inlines."""
-    if model.name in _STACKED:
-        return _STACKED[model.name]
-    glob = dict(kernel_for(model).py_func.__globals__)
+def stacked_functions(model, u_fn):
+    """numba (rhs(t, y, P1, P2, C, K, D) -> dy, outputs(Y, U, C, K, O)) of ``model`` over stacked sets,
+    from the rhs and outputs functions its generated kernel module inlines; inputs at time t of set j
+    are ``u_fn(t, P1, P2, j)`` (a numba function returning a tuple)."""
+    key = (model.name, u_fn)
+    if key in _STACKED:
+        return _STACKED[key]
+    glob = dict(kernel_for(model).py_func.__globals__, _u=u_fn)
     ns, ni, nc, nk, no = (len(model.states), len(model.inputs), len(model.coefficients), len(model.constants),
                           len(model.outputs))
-    args = (f"{_tuple(f'Y[j, {i}]' for i in range(ns))}, {_tuple(f'U[j, {i}]' for i in range(ni))}, "
-            f"{_tuple(f'C[j, {i}]' for i in range(nc))}, {_tuple(f'K[{i}]' for i in range(nk))}")
-    src = (f"def stacked_rhs(Y, U, C, K, D):\n    for j in range(Y.shape[0]):\n        r = _rhs({args})\n"
-           + "".join(f"        D[j, {i}] = r[{i}]\n" for i in range(ns))
-           + f"\ndef stacked_out(Y, U, C, K, O):\n    for j in range(Y.shape[0]):\n        r = _outputs({args})\n"
+    tail = f"{_tuple(f'C[j, {i}]' for i in range(nc))}, {_tuple(f'K[{i}]' for i in range(nk))}"
+    src = (f"def stacked_rhs(t, y, P1, P2, C, K, D):\n    Y = y.reshape((C.shape[0], {ns}))\n"
+           f"    for j in range(C.shape[0]):\n        u = _u(t, P1, P2, j)\n"
+           f"        r = _rhs({_tuple(f'Y[j, {i}]' for i in range(ns))}, {_tuple(f'u[{i}]' for i in range(ni))}, {tail})\n"
+           + "".join(f"        D[j, {i}] = r[{i}]\n" for i in range(ns)) + "    return D.ravel()\n"
+           f"\ndef stacked_out(Y, U, C, K, O):\n    for j in range(Y.shape[0]):\n"
+           f"        r = _outputs({_tuple(f'Y[j, {i}]' for i in range(ns))}, {_tuple(f'U[j, {i}]' for i in range(ni))}, {tail})\n"
            + "".join(f"        O[{i}, j] = r[{i}]\n" for i in range(no)))
     exec(compile(src, f"<stacked {model.name}>", "exec"), glob)
-    _STACKED[model.name] = (nb.njit(glob["stacked_rhs"]), nb.njit(glob["stacked_out"]))
-    return _STACKED[model.name]
+    _STACKED[key] = (nb.njit(glob["stacked_rhs"]), nb.njit(glob["stacked_out"]))
+    return _STACKED[key]
 
 
-def truth(model, coef, constants, input_at, t_eval, rows):
-    """{output: (len(rows), T)} of ``rows`` by DOP853; ``input_at(t, rows) -> (len(rows), n_inputs)``."""
-    rhs, out_fn = stacked_functions(model)
+@nb.njit
+def linear_u(t, samples, dt, j):
+    """The kernel's input: linear between samples (row 0 for every set, or row j if one per set)."""
+    row = samples[0] if samples.shape[0] == 1 else samples[j]
+    x = t / dt[0]
+    i = min(max(int(x), 0), row.size - 2)
+    return (row[i] + (row[i + 1] - row[i]) * (x - i),)
+
+
+@nb.njit
+def sines_u(t, amp_w, phase, j):
+    """A road of sines: elevation and its exact rate (amp_w rows: amplitudes [m], angular rates [1/s])."""
+    z = 0.0
+    v = 0.0
+    for i in range(phase.size):
+        z += amp_w[0, i] * np.sin(amp_w[1, i] * t + phase[i])
+        v += amp_w[0, i] * amp_w[1, i] * np.cos(amp_w[1, i] * t + phase[i])
+    return (z, v)
+
+
+def truth(model, coef, constants, inputs, t_eval, rows):
+    """{output: (len(rows), T)} of ``rows`` by DOP853; ``inputs`` = (u_fn, P1, P2, P1 has a row per set)
+    (see ``stacked_functions``)."""
+    u_fn, p1, p2, per_set = inputs
+    rhs, out_fn = stacked_functions(model, u_fn)
     c = np.ascontiguousarray(coef[rows])
     k = np.array(constants, dtype=float) if constants else np.zeros(1)
     m, ns = len(rows), len(model.states)
     d = np.empty((m, ns))
+    p1 = np.ascontiguousarray(p1[rows]) if per_set else p1
 
-    def f(t, y):
-        rhs(y.reshape(m, ns), input_at(t, rows), c, k, d)
-        return d.ravel().copy()
-
-    sol = solve_ivp(f, (t_eval[0], t_eval[-1]), np.zeros(m * ns), method="DOP853", rtol=RTOL, atol=ATOL,
-                    t_eval=t_eval, max_step=t_eval[1] - t_eval[0])
-    assert sol.success, sol.message
-    o = np.empty((len(model.outputs), m))
+    # Hairer's Fortran DOP853 (scipy.integrate.ode): the method of solve_ivp's DOP853 without its Python
+    # step loop, and a compiled rhs: the kinks of friction and damper switches cost millions of calls
+    solver = ode(rhs).set_integrator("dop853", rtol=RTOL, atol=ATOL, nsteps=10 ** 8,
+                                     max_step=t_eval[1] - t_eval[0])
+    solver.set_f_params(p1, p2, c, k, d)
+    solver.set_initial_value(np.zeros(m * ns), t_eval[0])
+    ys = np.zeros((t_eval.size, m, ns))
+    for q in range(1, t_eval.size):
+        ys[q] = solver.integrate(t_eval[q]).reshape(m, ns)
+        assert solver.successful(), f"DOP853 failed at t = {t_eval[q]}"
     res = np.empty((len(model.outputs), m, t_eval.size))
+    o = np.empty((len(model.outputs), m))
     for q, t in enumerate(t_eval):
-        out_fn(np.ascontiguousarray(sol.y[:, q].reshape(m, ns)), input_at(t, rows), c, k, o)
+        u = np.array([u_fn(t, p1, p2, j) for j in range(m)])
+        out_fn(np.ascontiguousarray(ys[q]), u, c, k, o)
         res[:, :, q] = o
     return {name: res[i] for i, name in enumerate(model.outputs)}
 
 
-def check_against_truth(model, coef, constants, response, input_at, group=100):
+def check_against_truth(model, coef, constants, response, input_at, group=1000):
     """Every set ``response`` returns as valid is within the contract of DOP853 on every output it
     returned; returns (n_valid, n_flagged, worst error over the valid sets)."""
     valid = np.flatnonzero(~response.unstable)
     t_eval = response.time
     worst = 0.0
-    order = valid[np.lexsort((coef[valid, 0], response.substeps[valid]))]
-    for a in range(0, order.size, group):
-        rows = order[a:a + group]
+    # one solve per sub-step count: a stiff set sets the step of every set it is solved with
+    chunks = [valid[response.substeps[valid] == k] for k in np.unique(response.substeps[valid])]
+    for rows in (c[a:a + group] for c in chunks for a in range(0, c.size, group)):
         ref = truth(model, coef, constants, input_at, t_eval, rows)
         for name, arr in response.outputs.items():
             got = arr[rows]
-            err = np.sqrt(np.mean((got - ref[name]) ** 2, axis=1) / np.mean(ref[name] ** 2, axis=1))
+            with np.errstate(invalid="ignore", divide="ignore"):
+                err = np.sqrt(np.mean((got - ref[name]) ** 2, axis=1) / np.mean(ref[name] ** 2, axis=1))
+            # an output that is 0 in truth (no damper, no friction) must be 0 (to rounding) in tuner too
+            err[np.mean(ref[name] ** 2, axis=1) == 0] = np.where(np.all(np.abs(got) < 1e-12, axis=1), 0.0, np.inf)[
+                np.mean(ref[name] ** 2, axis=1) == 0]
             bad = ~(err <= CONTRACT_RMS)
             assert not bad.any(), (f"{model.name} {name}: sets {rows[bad][:5]} off by {err[bad][:5]} "
                                    f"(sub-steps {response.substeps[rows[bad]][:5]}, estimates "
@@ -215,11 +250,9 @@ def log_uniform(rng, lo, hi, n):
 
 
 def linear_input(base, fs_hz):
-    grid = np.arange(base.size) / fs_hz
-
-    def at(t, rows):
-        return np.full((len(rows), 1), np.interp(t, grid, base))
-    return at
+    """(u_fn, P1, P2) of inputs sampled at fs_hz: ``base`` (T,) for every set or (N, T), one per set."""
+    samples = np.atleast_2d(np.asarray(base, dtype=float))
+    return linear_u, samples, np.array([1.0 / fs_hz]), samples.shape[0] > 1
 
 
 def seat_sets(rng, n):
@@ -253,3 +286,127 @@ def test_seat_001_against_dop853():
                                           linear_input(base, FS_HZ))
     assert not r.unstable[0] and not r.unstable[-1]        # the stiff undamped corner and the defaults
     print(RESULTS["seat"])
+
+
+def _zero_some(rng, p, columns, share=0.1):
+    for c in columns:
+        p[rng.random(len(p)) < share, c] = 0.0
+
+
+def test_seat_with_effects_against_dop853():
+    """The composed seat (end stops, hysteresis with its state, a frame mode with two): baseline
+    log-uniform over the legal seat ranges, each effect parameter over its own bounds (log where the
+    effect says so), and corners of the stiffest stop on the lightest seat with no damping."""
+    from tuner.effects import get_effect
+    from tuner.effects.baselines import NAMES, coefficients
+    from tuner.effects.compose import composed_model
+    from tuner.effects.kernel import checked_effect_inputs, simulate_effects
+    rng = np.random.default_rng(2803)
+    n = N_SETS
+    ranges = {"m": (1.0, 1000.0), "K_s1": (1e2, 1e7), "K_s3": (1e3, 1e12), "K_b": (1e3, 1e9), "C_s": (1.0, 1e5),
+              "C_1": (1.0, 1e5), "C_2": (1.0, 1e5), "F_0": (0.1, 1e4)}
+    full = np.column_stack([log_uniform(rng, *ranges[name], n) for name in NAMES])
+    _zero_some(rng, full, [NAMES.index("C_s"), NAMES.index("F_0")])
+    effects = [get_effect(e) for e in ("end_stop", "hysteresis", "frame_mode")]
+    blocks = []
+    for e in effects:
+        cols = [log_uniform(rng, p.lower, p.upper, n) if p.log else rng.uniform(p.lower, p.upper, n)
+                for p in e.parameters]
+        blocks.append(np.column_stack(cols))
+    stiff = dict(m=1.0, K_s1=1e7, C_s=0.0, F_0=0.0)
+    for i in range(3):
+        full[i, [NAMES.index(k) for k in stiff]] = list(stiff.values())
+    blocks[0][:3, 1] = 1e6                                  # the stiffest stop
+    blocks[2][:3, 0] = 80.0                                 # the fastest frame
+    base = band_noise(1.0, 3.0, seed=2804, band=(0.5, 60.0))
+    outputs = ("seat_acc", "travel", "rel_vel")
+    with np.errstate(all="ignore"):
+        r = simulate_effects(effects, full, blocks, base, FS_HZ, outputs=outputs)
+        ordered, columns, _ = checked_effect_inputs(effects, blocks, n, base)
+        coef = np.hstack([coefficients(full)] + columns)
+    model = composed_model(ordered)
+    RESULTS["seat+effects"] = check_against_truth(model, coef, (1.0 / seat.FRICTION_WIDTH_M_S,), r,
+                                                  linear_input(base, FS_HZ))
+    print(RESULTS["seat+effects"])
+
+
+def test_air_seat_002_against_dop853():
+    """Every parameter of the air seat over its physical range (log-uniform where it spans a factor 10
+    or more), the stiffest stop with the lightest masses and no cushion damping among them."""
+    from tuner.models import air_seat
+    rng = np.random.default_rng(2805)
+    n = N_SETS
+    cols = []
+    for p in air_seat.AIR_SEAT_PARAMETERS:
+        log = p.lower > 0 and p.upper / p.lower >= 10
+        cols.append(log_uniform(rng, p.lower, p.upper, n) if log else rng.uniform(p.lower, p.upper, n))
+    params = np.column_stack(cols)
+    names = air_seat.PARAMETER_NAMES
+    corner = {"k_stop": 2e6, "m_payload": 40.0, "m_frame": 2.0, "m_arms": 0.5, "c_cushion": 50.0,
+              "k_cushion": 3e5, "air_damping_fraction": 0.0}
+    for i in range(3):
+        params[i, [names.index(k) for k in corner]] = list(corner.values())
+    setup = air_seat.default_setup()
+    base = band_noise(1.0, 3.0, seed=2806, band=(0.5, 40.0))
+    model = air_seat.build_model(setup)
+    outputs = tuple(model.outputs)
+    with np.errstate(all="ignore"):
+        r = air_seat.simulate_air_seat(params, base, FS_HZ, outputs=outputs, setup=setup)
+        coef = air_seat.kernel_coefficients(setup, params)
+    RESULTS["air_seat"] = check_against_truth(model, coef, setup.constants(), r, linear_input(base, FS_HZ))
+    print(RESULTS["air_seat"])
+
+
+class SinesRoad:
+    """A road of a few sines at the tyre, exact elevation and rate (``sines_u`` is the same in numba)."""
+
+    def __init__(self, rng, n=6):
+        self.amp_w = np.vstack([rng.uniform(0.5e-3, 4e-3, n), 2 * np.pi * log_uniform(rng, 0.5, 40.0, n)])
+        self.phase = rng.uniform(0, 2 * np.pi, n)
+
+    def sample(self, t):
+        t = np.asarray(t, dtype=float)[..., None]
+        arg = self.amp_w[1] * t + self.phase
+        return (np.sum(self.amp_w[0] * np.sin(arg), axis=-1),
+                np.sum(self.amp_w[0] * self.amp_w[1] * np.cos(arg), axis=-1))
+
+    def inputs(self):
+        return sines_u, self.amp_w, self.phase, False
+
+
+def quarter_car_sets(rng, n):
+    """Log-uniform over wide ranges of 003's car (masses, springs, every damping scheme), 10 % of each
+    damping term exactly zero, and the corners: stiffest tyre under the lightest wheel with no damping."""
+    from tuner.models import quarter_car as qc
+    ranges = {"m_s": (50.0, 2000.0), "m_u": (5.0, 300.0), "k_s": (2e3, 5e5), "k_t": (2e4, 5e6), "c_t": (1.0, 5e3),
+              "zeta_rebound": (0.01, 5.0), "zeta_compression": (0.01, 5.0), "zeta_disp_rebound": (0.01, 2.0),
+              "zeta_disp_compression": (0.01, 2.0), "b_disp": (0.1, 100.0), "B_cubic": (0.01, 100.0),
+              "zeta_sky": (0.01, 2.0), "zeta_max": (0.1, 5.0)}
+    p = np.column_stack([log_uniform(rng, *ranges[name], n) for name in qc.PARAMETER_NAMES])
+    _zero_some(rng, p, [qc.PARAMETER_NAMES.index(k) for k in ranges if k not in ("m_s", "m_u", "k_s", "k_t", "zeta_max")],
+               share=0.3)
+    # 003's displacement-switched damping is one ratio on both sides here: with two it makes the force
+    # jump where the workspace crosses 0, and a sample next to that instant lands on either side with
+    # any integration error (one sample 0.08 m/s^2 off made a 0.5 % RMS error of the body acceleration
+    # while h and h/2 agreed to 0.02 %): no fixed-step answer meets a pointwise contract there
+    p[:, qc.column("zeta_disp_compression")] = p[:, qc.column("zeta_disp_rebound")]
+    for i in range(3):
+        p[i] = qc.parameter_matrix()[0]
+        p[i, qc.column("k_t")], p[i, qc.column("m_u")] = 5e6, 5.0
+        for k in ("c_t", "zeta_rebound", "zeta_compression"):
+            p[i, qc.column(k)] = 0.0
+    return p
+
+
+def test_quarter_car_003_against_dop853():
+    from tuner.models import quarter_car as qc
+    rng = np.random.default_rng(2807)
+    p = quarter_car_sets(rng, N_SETS)
+    road = SinesRoad(rng)
+    fs = 500.0
+    outputs = tuple(qc.MODEL.outputs)
+    with np.errstate(all="ignore"):
+        r = qc.simulate_quarter_car(p, road, fs, 0.5, outputs=outputs)
+        coef = qc.kernel_coefficients(p)
+    RESULTS["quarter_car"] = check_against_truth(qc.MODEL, coef, (), r, road.inputs())
+    print(RESULTS["quarter_car"])

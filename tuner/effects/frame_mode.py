@@ -36,12 +36,18 @@ def hook(x, v, acc, q, inv_m, r, r_rate, f_frame, zeta, m_frame):
 
 
 def fastest_rate(coef, eff, fscale):
-    inv_m, k_s1, k_b = coef[:, 0], coef[:, 1], coef[:, 3]
+    """The coupled spring mode plus the frame's damping, and the suspension's damping and friction slope
+    (C_s + F_0 / eps) on the relative motion of pan and frame, whose mass is 1 / (1/m + 1/m_f): the
+    frame is the lighter, so that rate is the seat's own friction rate times m / m_f and more (without
+    it a 2 kg frame under 300 N of friction ran RK4 beyond its limit, bounded by the friction's
+    saturation, and 24 and 48 sub-steps agreed on an answer 175 % off)."""
+    inv_m, k_s1, k_b, c_s, f_0 = coef[:, 0], coef[:, 1], coef[:, 3], coef[:, 4], coef[:, 7]
     f = np.where(np.isfinite(eff[:, 0]), eff[:, 0], 0.0)
     w = 2 * np.pi * f
     m_f = np.maximum(eff[:, 2], 1e-12)
     coupled = np.sqrt(w * w + np.abs(k_s1 + k_b) / m_f + np.abs(k_s1 + k_b) * inv_m)
-    return coupled + 2 * eff[:, 1] * w
+    relative = np.where(np.isfinite(eff[:, 0]), (np.abs(c_s) + np.abs(f_0) * fscale) * (inv_m + 1.0 / m_f), 0.0)
+    return coupled + 2 * eff[:, 1] * w + relative
 
 
 EFFECT = Effect(NAME, "a structural resonance of the seat frame between base and suspension", PARAMETERS,
