@@ -443,11 +443,16 @@ def simulate_quarter_car(params, roads, fs_hz: float, duration_s: float, outputs
     if road_index.shape != (n,) or road_index.min(initial=0) < 0 or road_index.max(initial=0) >= len(roads):
         raise ValueError(f"road_index must have one entry in [0, {len(roads)}) per parameter set")
     n_t = int(round(duration_s * fs_hz))
-    n_sub, h = substeps(fs_hz, max_step_s)
-    t_half = np.arange(2 * (n_t - 1) * n_sub + 1) * (0.5 * h)
-    stages = np.empty((len(roads), 2, t_half.size))
-    for i, road in enumerate(roads):
-        stages[i, 0], stages[i, 1] = road.sample(t_half)
+
+    def stages(n_sub):
+        # the roads at every RK4 stage time of n_sub sub-steps per sample: the core asks for a finer
+        # grid where a set needs more sub-steps than max_step_s gives (tuner.simulation.step)
+        h = substeps(fs_hz, 1.0 / (fs_hz * n_sub))[1]
+        t_half = np.arange(2 * (n_t - 1) * n_sub + 1) * (0.5 * h)
+        values = np.empty((len(roads), 2, t_half.size))
+        for i, road in enumerate(roads):
+            values[i, 0], values[i, 1] = road.sample(t_half)
+        return values
     kernel_outputs_wanted = [name for name in _KERNEL_OUTPUTS
                              if name in outputs or (name == "body_acc" and "body_jerk" in outputs)]
     r = simulate(MODEL, coef, stages, fs_hz, kernel_outputs_wanted, max_step_s=max_step_s, n_t=n_t,
