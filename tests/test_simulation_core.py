@@ -227,7 +227,10 @@ def test_each_effect_alone_is_its_equations_bit_for_bit(name, params):
     c = [float(v) for v in coefficients(seat_defaults())[0]]
     p = [float(v) for v in (params or eff.truth_values(0.7))]
     r = simulate_effect(eff, seat_defaults(), np.array([p]), base, FS_HZ, outputs=EFFECT_OUTPUTS)
-    ref = _rk4_by_hand(name, 3 + len(eff.states), base, FS_HZ, c, p, 1.0 / seat.FRICTION_WIDTH_M_S)
+    # at the step the core integrated this set with (finer than 4 per sample where its accuracy check
+    # asked for it: tuner.simulation.step)
+    ref = _rk4_by_hand(name, 3 + len(eff.states), base, FS_HZ, c, p, 1.0 / seat.FRICTION_WIDTH_M_S,
+                       n_sub=int(r.substeps[0]))
     for i, out in enumerate(EFFECT_OUTPUTS):
         np.testing.assert_array_equal(r[out][0], ref[i], err_msg=out)
     if name == "end_stop" and params:

@@ -12,32 +12,40 @@ estimate missed) is unstable: flagged, its outputs NaN, counted as failed by the
 Accuracy contract (``CONTRACT``): every output of every set returned as valid is within
 CONTRACT_RMS = 0.5 % RMS (RMS of the error over the RMS of the output, per set and output) of the
 converged solution of the same equations and the same input. Stable is not accurate: RK4 is stable up
-to h x rate = 2.785 but its error per step at h |lambda| = z is (measured, ``tests/test_accuracy_contract``):
+to h x rate = 2.785 but its error per step at h |lambda| = z is (``tests/test_accuracy_contract``):
 
-    z          0.1      0.25     0.5      0.75     0.9      1.0      1.25
-    real axis  8e-8     8e-6     2.4e-4   1.8e-3   4.3e-3   7.1e-3   2.1e-2   (of the state)
-    imag. axis 8e-8     8e-6     2.6e-4   2.0e-3   4.9e-3   8.3e-3   2.5e-2   (phase and amplitude)
+    z          0.1      0.25     0.5      0.75     0.9      1.0      1.25     2.0
+    real axis  8e-8     8e-6     2.4e-4   1.8e-3   4.3e-3   7.1e-3   2.1e-2   0.20   (of the state)
+    imag. axis 8e-8     8e-6     2.6e-4   2.0e-3   4.9e-3   8.3e-3   2.5e-2   0.26   (phase and amplitude)
 
-about z^5 / 120, and on a lightly damped mode it accumulates over the mode's memory (1/(zeta |lambda|)
-or the record), so no bound on z alone keeps an undamped mode within the contract on a long record
-(the stiff undamped seat of issue 28, K_s1 = 1e7 N/m, m = 20 kg, C_s = F_0 = 0, was 35-75 % off at
-z = 0.89). Hence the rule, per set:
+about z^5 / 120 (0.5 % at z = 0.9), and on a lightly damped mode it accumulates over the mode's memory
+(1/(zeta |lambda|) or the record), so no bound on z alone keeps an undamped mode within the contract on
+a long record (issue 28's stiff undamped seat, K_s1 = 1e7 N/m, m = 20 kg, C_s = F_0 = 0, was 38 % off
+at z = 0.89); nor are the models' rate estimates bounds (the seat's ignores the cubic spring's tangent).
+Hence the rule, per set:
 
-1. sets with h x rate > ACCURACY_LIMIT = 1.0 (per-step error 0.7-0.8 %) are run at n_sub x
-   ceil(ratio / ACCURACY_LIMIT) sub-steps before anything else (models with a running estimate: run
-   again once their worst ratio is known);
-2. a set whose error bound (per-step error z^5/120 x number of steps) exceeds CHECK_SHARE of the
-   contract is *verified* by step doubling: the same rows run at 2h (h/2 if n_sub is odd or 2h would
-   not be stable), Richardson's estimate |y_h - y_2h| / 15 (resp. |y_h - y_h/2| x 16/15) must be within
-   VERIFY_RMS = CONTRACT_RMS / 2 (a factor 2 for the estimate's own error outside the asymptotic
-   range); sets that pass keep their numbers bit for bit;
-3. a set that fails is refined by the factor its estimate asks for (error ~ h^4) and verified again
-   against its previous run, until it passes or would need more than MAX_REFINE = 32 x the caller's
-   sub-steps: then it is *inaccurate*: flagged (``Response.inaccurate``, and ``unstable`` so that every
-   consumer counts it as failed), its outputs NaN. Never a silent wrong answer.
+1. a set with h x rate > ACCURACY_LIMIT = 2.0 is run at n_sub x ceil(ratio / ACCURACY_LIMIT)
+   sub-steps from the start (models with a running estimate: run again once their worst ratio is
+   known): beyond it the h/2 run of the check below is itself outside RK4's accurate range (z/2 > 1,
+   per-step error above 0.8 %) and, beyond 2.785, a stiff mode bounded by a saturation (friction)
+   chatters alike at h and h/2 (measured: 24 and 48 sub-steps agreed on an answer 175 % off);
+2. every set that ran is *verified* by step halving: the same rows at h/2, and the difference
+   |y_h - y_h/2| x 16/15 (relative RMS, worst output) must be within VERIFY_RMS = 0.6 x CONTRACT_RMS:
+   on random legal seat sets, friction and damper switches included, that difference was never below
+   0.65 of the true error (the 2h Richardson estimate fell to 1/25 of it: RK4 is not 4th order at a
+   kink); sets that pass keep their numbers bit for bit;
+3. a set that fails moves to the finer step its estimate asks for (error ~ h^4, a power of 2; the
+   h/2 run itself when that is 2x) and is verified there, until it passes or would need more than
+   MAX_REFINE = 32 x the caller's sub-steps: then it is *inaccurate*: flagged (``Response.inaccurate``,
+   and ``unstable`` so that every consumer counts it as failed), its outputs NaN. Never a silent wrong
+   answer.
 
-Sets that already meet the contract at the caller's step are run exactly as before (same kernel, same
-step, same arithmetic): their numbers do not move.
+Sets within the contract at the caller's step run exactly as before (same kernel, step and
+arithmetic; the check only reads them): their numbers do not move. The check costs one more run at
+twice the sub-steps (a simulate() takes about 3x the time it took without it).
+Limits of the check: an output that jumps with the state (the quarter car's damping switched by the
+sign of the workspace) can sit on the other side of the jump at a sample within the integration error
+of the switch, at h and h/2 alike; a set that needs more than 32x the sub-steps is flagged, not run.
 
 Cost: before any work, the planned set-sub-steps (sets x (samples - 1) x sub-steps per sample) are
 compared with ``max_work()`` = $TUNER_MAX_WORK or DEFAULT_MAX_WORK = 1e10 (about 100 s of one core for the
@@ -55,14 +63,14 @@ import numpy as np
 from ..errors import TunerInputError
 
 STABILITY_LIMIT = 2.5
-ACCURACY_LIMIT = 1.0
+ACCURACY_LIMIT = 2.0
 CONTRACT_RMS = 5e-3
 VERIFY_RMS = 0.6 * CONTRACT_RMS
 MAX_REFINE = 32
 DEFAULT_MAX_WORK = 1e10
-CONTRACT = (f"every output within {100 * CONTRACT_RMS:g} % RMS of the converged solution (sets with a large "
-            f"step ratio verified by step doubling; sets that cannot meet it within {MAX_REFINE}x the sub-steps "
-            "are flagged inaccurate, outputs NaN)")
+CONTRACT = (f"every output within {100 * CONTRACT_RMS:g} % RMS of the converged solution (every set verified by "
+            f"step halving; sets that cannot meet it within {MAX_REFINE}x the sub-steps are flagged inaccurate, "
+            "outputs NaN)")
 
 
 class SimulationCostError(TunerInputError):
@@ -164,8 +172,8 @@ def _relative_rms(a, rows, b):
 
 def static_check(model, coef: np.ndarray, constants: tuple, h: float):
     """(ratio (N,) or None, rejected (N,) bool) before the run: the model's own validity check and,
-    if it has a state-independent rate estimate, h x that rate against the limit, at the finest step
-    (h / MAX_REFINE) the set may be refined to."""
+    if it has a state-independent rate estimate, h x that rate (not finite: rejected; too large for
+    the caller's step: refined, ``refine_factor``)."""
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         rejected = np.asarray(model.invalid(coef), dtype=bool)
         if model.fastest_rate is None:
