@@ -509,3 +509,22 @@ def test_seat_on_vehicle_000_against_dop853():
         worst = max(worst, float(err.max()))
     RESULTS["seat_on_vehicle"] = (valid.size, int(flagged.sum()), worst)
     print(RESULTS["seat_on_vehicle"])
+
+
+def test_tuner_simulate_never_exits_0_with_a_wrong_answer(tmp_path, capsys):
+    """Issue 28's command: the stiff undamped seat is now simulated within the contract (exit 0, the
+    file DOP853's to 0.5 %); a set no affordable step can integrate exits 2 with the contract named."""
+    from tuner.cli import main
+    from tuner.io.load import load_recording
+    base = band_noise(2.0, 1.0, seed=3)
+    rec = tmp_path / "rec.csv"
+    rec.write_text("time,base_acc\n" + "\n".join(f"{k / FS_HZ:.6f},{a:.9f}" for k, a in enumerate(base)))
+    stiff = ["K_s1=1e7", "m=20", "C_s=0", "F_0=0"]
+    assert main(["simulate", str(rec), "--set", *stiff, "--out", str(tmp_path / "stiff.csv")]) == 0
+    got = load_recording(tmp_path / "stiff.csv").seat_acc
+    ref = simulate_seat_reference(seat.parameter_matrix(K_s1=1e7, m=20, C_s=0, F_0=0)[0],
+                                  load_recording(rec).base_acc, FS_HZ)["seat_acc"]
+    assert rel_rms(got, ref) < CONTRACT_RMS
+    assert main(["simulate", str(rec), "--set", "C_2=0.001", "--out", str(tmp_path / "bad.csv")]) == 2
+    assert "accuracy contract" in capsys.readouterr().err
+    assert not (tmp_path / "bad.csv").exists()

@@ -417,7 +417,8 @@ def _simulate(args):
         raise TunerInputError(str(exc), where="--set", fix="use the parameter names listed") from None
     r = simulate_seat(params, rec.base_acc, rec.fs_hz)
     if r.unstable[0]:
-        raise TunerInputError("these parameters cannot be integrated stably with the fixed step",
+        raise TunerInputError("these parameters cannot be integrated stably with the fixed step" + (
+            f" or within the accuracy contract ({r.contract})" if r.inaccurate is not None and r.inaccurate[0] else ""),
                               where="--set", fix="check the damper and bushing values (K_b/C must stay below ~2000 1/s)")
     out = Recording(rec.time, rec.base_acc, r["seat_acc"][0], r["travel"][0], source=str(args.out))
     save_recording_csv(out, args.out)
