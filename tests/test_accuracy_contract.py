@@ -154,7 +154,6 @@ def stacked_functions(model, u_fn):
     key = (model.name, u_fn)
     if key in _STACKED:
         return _STACKED[key]
-    glob = dict(kernel_for(model).py_func.__globals__, _u=u_fn)
     ns, ni, nc, nk, no = (len(model.states), len(model.inputs), len(model.coefficients), len(model.constants),
                           len(model.outputs))
     tail = f"{_tuple(f'C[j, {i}]' for i in range(nc))}, {_tuple(f'K[{i}]' for i in range(nk))}"
@@ -165,9 +164,29 @@ def stacked_functions(model, u_fn):
            f"\ndef stacked_out(Y, U, C, K, O):\n    for j in range(Y.shape[0]):\n"
            f"        r = _outputs({_tuple(f'Y[j, {i}]' for i in range(ns))}, {_tuple(f'U[j, {i}]' for i in range(ni))}, {tail})\n"
            + "".join(f"        O[{i}, j] = r[{i}]\n" for i in range(no)))
-    exec(compile(src, f"<stacked {model.name}>", "exec"), glob)
-    _STACKED[key] = (nb.njit(glob["stacked_rhs"]), nb.njit(glob["stacked_out"]))
+    _STACKED[key] = _compiled(src, kernel_for(model).py_func.__module__, u_fn)
     return _STACKED[key]
+
+
+def _compiled(src, kernel_module, u_fn):
+    """The stacked functions as an importable module beside the generated kernels, so that numba
+    caches their machine code (compiling them took a third of this file's time)."""
+    import hashlib
+    import importlib.util
+    import sys
+    from tuner.simulation.cache import kernel_dir
+    head = (f"import numba as nb\nimport numpy as np\nfrom {kernel_module} import _rhs, _outputs\n"
+            f"from {u_fn.py_func.__module__} import {u_fn.__name__} as _u\n\n")
+    text = head + src.replace("def stacked_", "@nb.njit(cache=True)\ndef stacked_")
+    name = "tuner_test_stacked_" + hashlib.sha256(text.encode()).hexdigest()[:12]
+    path = kernel_dir() / f"{name}.py"
+    if not path.exists():
+        path.write_text(text)
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module.stacked_rhs, module.stacked_out
 
 
 @nb.njit

@@ -107,7 +107,9 @@ def test_batch_split_and_threads_do_not_change_results(base_acc):
 def test_unstable_sets_are_flagged_not_raised(base_acc):
     eff = get_effect("digressive_damping")
     full = np.repeat(seat_defaults(), 2, axis=0)
-    full[1, NAMES.index("C_2")] = 60.0                           # K_b/C_2 = 1000 1/s, then / 0.1 on blow-off
+    # K_b/C_2 = 1e6 1/s, then / 0.1 on blow-off: beyond 32x the sub-steps (tuner.simulation.step; at
+    # C_2 = 60, 1000 1/s, the set is now integrated at a finer step within the accuracy contract)
+    full[1, NAMES.index("C_2")] = 0.06
     r = simulate_effect(eff, full, np.array([[0.1, 0.5], [0.1, 0.1]]), base_acc, 200.0)
     assert list(r.unstable) == [False, True]
     assert np.all(np.isnan(r["seat_acc"][1])) and np.all(np.isfinite(r["seat_acc"][0]))

@@ -133,12 +133,14 @@ def test_output_selection_does_not_change_values():
 # --- stability flags -----------------------------------------------------------------------------
 
 def test_unstable_sets_are_flagged_nan_and_do_not_disturb_the_batch():
-    """C_2 = 1 N s/m gives K_b/C_2 = 59 500 1/s, h*rate = 74 >> 2.785 (RK4's limit)."""
+    """C_2 = 0.01 N s/m gives K_b/C_2 = 5.9e6 1/s, h*rate = 7400 >> 2.785 (RK4's limit), beyond what
+    32x the sub-steps can integrate (tuner.simulation.step; C_2 = 1, h*rate 74, is now integrated at
+    a finer step within the accuracy contract instead)."""
     base = band_noise(10.0, 1.0, seed=31)
     good = table1_sets(70, seed=32)
     bad_rows = [5, 37, 64]
     params = good.copy()
-    params[bad_rows, col("C_2")] = 1.0
+    params[bad_rows, col("C_2")] = 0.01
     r = simulate_seat(params, base, FS_HZ, outputs=ALL_OUTPUTS)
     expected = np.zeros(len(params), bool)
     expected[bad_rows] = True
