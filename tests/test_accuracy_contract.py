@@ -27,6 +27,13 @@ def rel_rms(a, b):
     return float(np.sqrt(np.mean((a - b) ** 2) / np.mean(b ** 2)))
 
 
+def seat_truth(params, base):
+    """DOP853 (``truth`` below) of one seat parameter set (1, 9) over ``base`` at FS_HZ: all outputs."""
+    coef = seat.derived_coefficients(params)
+    return truth(seat.MODEL, coef, (1.0 / seat.FRICTION_WIDTH_M_S,), linear_input(base, FS_HZ),
+                 np.arange(base.size) / FS_HZ, np.array([0]))
+
+
 # --- finding 1: legal parameters, wrong answer -----------------------------------------------------
 
 def test_stiff_undamped_seat_meets_the_contract():
@@ -37,11 +44,15 @@ def test_stiff_undamped_seat_meets_the_contract():
     base = band_noise(4.0, 1.0, seed=5)
     p = seat.parameter_matrix(K_s1=1e7, m=20, C_s=0, F_0=0)
     r = simulate_seat(p, base, FS_HZ, outputs=("seat_acc", "travel"))
-    ref = simulate_seat_reference(p[0], base, FS_HZ)
+    ref = seat_truth(p, base)
     assert not r.unstable[0] and not r.inaccurate[0]
     assert r.substeps[0] > 4
     for name in ("seat_acc", "travel"):
-        assert rel_rms(r[name][0], ref[name]) < CONTRACT_RMS, name
+        assert rel_rms(r[name][0], ref[name][0]) < CONTRACT_RMS, name
+    # the stacked truth is the scipy reference of tuner.models.reference (solve_ivp, its own wrapper of
+    # the equations) to far below the contract, on the first second
+    first = simulate_seat_reference(p[0], base[:200], FS_HZ)["seat_acc"]
+    assert rel_rms(ref["seat_acc"][0][:200], first) < 1e-4
     assert r.error_estimate[0] < CONTRACT_RMS and "0.5 % RMS" in r.contract
 
 
@@ -50,8 +61,8 @@ def test_the_api_gives_the_same_honest_answer():
     base = band_noise(4.0, 1.0, seed=5)
     sim = tuner.simulate("seat", base_acc=base, fs_hz=FS_HZ, params=dict(K_s1=1e7, m=20, C_s=0, F_0=0))
     assert sim.stable and sim.response.substeps[0] > 4
-    ref = simulate_seat_reference(seat.parameter_matrix(K_s1=1e7, m=20, C_s=0, F_0=0)[0], base, FS_HZ)
-    assert rel_rms(np.asarray(sim["seat_acc"]).ravel(), ref["seat_acc"]) < CONTRACT_RMS
+    ref = seat_truth(seat.parameter_matrix(K_s1=1e7, m=20, C_s=0, F_0=0), base)
+    assert rel_rms(np.asarray(sim["seat_acc"]).ravel(), ref["seat_acc"][0]) < CONTRACT_RMS
 
 
 def test_a_set_beyond_the_refinement_cap_is_flagged_not_returned():
@@ -541,9 +552,8 @@ def test_tuner_simulate_never_exits_0_with_a_wrong_answer(tmp_path, capsys):
     stiff = ["K_s1=1e7", "m=20", "C_s=0", "F_0=0"]
     assert main(["simulate", str(rec), "--set", *stiff, "--out", str(tmp_path / "stiff.csv")]) == 0
     got = load_recording(tmp_path / "stiff.csv").seat_acc
-    ref = simulate_seat_reference(seat.parameter_matrix(K_s1=1e7, m=20, C_s=0, F_0=0)[0],
-                                  load_recording(rec).base_acc, FS_HZ)["seat_acc"]
-    assert rel_rms(got, ref) < CONTRACT_RMS
+    ref = seat_truth(seat.parameter_matrix(K_s1=1e7, m=20, C_s=0, F_0=0), load_recording(rec).base_acc)
+    assert rel_rms(got, ref["seat_acc"][0]) < CONTRACT_RMS
     assert main(["simulate", str(rec), "--set", "C_2=0.001", "--out", str(tmp_path / "bad.csv")]) == 2
     assert "accuracy contract" in capsys.readouterr().err
     assert not (tmp_path / "bad.csv").exists()
