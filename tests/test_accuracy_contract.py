@@ -112,12 +112,31 @@ def test_the_cost_limit_is_configurable(monkeypatch):
 
 # --- finding 3: Ctrl-C inside a long kernel ---------------------------------------------------------
 
-def test_sigint_is_honoured_within_a_second_or_two():
-    """A deliberately long run (2e9 set-sub-steps, tens of seconds) interrupted after 0.5 s: the
-    KeyboardInterrupt arrives between kernel calls, not at the end."""
+def _seat_run():
     base = band_noise(2.0, 1.0, seed=9)
     p = np.repeat(seat.parameter_matrix(), 20000, axis=0)
     simulate_seat(p[:2], base, FS_HZ, outputs=("seat_acc",))          # compiled / loaded outside the clock
+    return lambda: simulate_seat(p, base, FS_HZ, outputs=("seat_acc",), max_step_s=1.25e-3 / 256)
+
+
+def _effect_run():
+    from tuner.effects import get_effect
+    from tuner.effects.baselines import seat_defaults
+    from tuner.effects.kernel import simulate_effect
+    eff = get_effect("end_stop")
+    base = band_noise(2.0, 1.0, seed=9)
+    full = np.repeat(seat_defaults(), 8000, axis=0)
+    values = np.repeat(eff.default_values()[None], 8000, axis=0)
+    simulate_effect(eff, full[:2], values[:2], base, FS_HZ)
+    return lambda: simulate_effect(eff, full, values, base, FS_HZ, outputs=("seat_acc",), max_step_s=1.25e-3 / 256)
+
+
+@pytest.mark.parametrize("make_run", [_seat_run, _effect_run], ids=["prange kernel", "thread pool"])
+def test_sigint_is_honoured_within_a_second_or_two(make_run):
+    """A deliberately long run (3e9-8e9 set-sub-steps: 10-60 s without the chunking) interrupted after 0.5 s: the
+    KeyboardInterrupt arrives between kernel calls, not at the end (numba's threads, and the effect
+    kernels' Python thread pool, whose pending ranges are cancelled)."""
+    run = make_run()
     previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     sent = []
 
@@ -129,7 +148,7 @@ def test_sigint_is_honoured_within_a_second_or_two():
     try:
         timer.start()
         with pytest.raises(KeyboardInterrupt):
-            simulate_seat(p, base, FS_HZ, outputs=("seat_acc",), max_step_s=1.25e-3 / 64)
+            run()
         waited = time.monotonic() - sent[0]
     finally:
         timer.cancel()
