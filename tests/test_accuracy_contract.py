@@ -381,23 +381,29 @@ def test_seat_with_effects_against_dop853():
 
 def test_air_seat_002_against_dop853():
     """Every parameter of the air seat over its physical range (log-uniform where it spans a factor 10
-    or more), the stiffest stop with the lightest masses and no cushion damping among them."""
+    or more), 1000 sets whose spring carries the payload, and corners: the stiffest stop and cushion
+    with the lightest masses, the least cushion damping and no air damping."""
     from tuner.models import air_seat
     rng = np.random.default_rng(2805)
-    n = N_SETS
+    n = 4 * N_SETS
     cols = []
     for p in air_seat.AIR_SEAT_PARAMETERS:
         log = p.lower > 0 and p.upper / p.lower >= 10
         cols.append(log_uniform(rng, p.lower, p.upper, n) if log else rng.uniform(p.lower, p.upper, n))
     params = np.column_stack(cols)
+    setup = air_seat.default_setup()
+    model = air_seat.build_model(setup)
+    # three in four random draws put a payload on the spring that it cannot carry between the stops
+    # (the model rejects them before the run): the first 1000 it accepts are the sets
+    with np.errstate(all="ignore"):
+        carried = ~model.invalid(air_seat.kernel_coefficients(setup, params))
+    params = params[np.flatnonzero(carried)[:N_SETS]]
     names = air_seat.PARAMETER_NAMES
     corner = {"k_stop": 2e6, "m_payload": 40.0, "m_frame": 2.0, "m_arms": 0.5, "c_cushion": 50.0,
               "k_cushion": 3e5, "air_damping_fraction": 0.0}
     for i in range(3):
         params[i, [names.index(k) for k in corner]] = list(corner.values())
-    setup = air_seat.default_setup()
     base = band_noise(1.0, 3.0, seed=2806, band=(0.5, 40.0))
-    model = air_seat.build_model(setup)
     outputs = tuple(model.outputs)
     with np.errstate(all="ignore"):
         r = air_seat.simulate_air_seat(params, base, FS_HZ, outputs=outputs, setup=setup)
