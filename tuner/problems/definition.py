@@ -389,7 +389,7 @@ def problem_from_dict(data: dict, *, source="<python>", base_dir=".", records=No
             fp = (base_dir / f) if not Path(f).is_absolute() else Path(f)
             if not fp.is_file():
                 reader.fail(f"records.files[{i}]", f"recording {f!r} not found (looked at {fp})",
-                            "correct the path (relative to the problem file) or run `tuner generate`")
+                            "correct the path (relative to the problem file), or remake the bundled data with `tuner generate --force`")
             needs = ("base_acc", "seat_acc") if getattr(objective, "needs_measured", True) else ("base_acc",)
             records.append(load_recording(fp, require=needs, recording_map=recording_map,
                                           min_duration_s=MIN_RECORD_S))
