@@ -2,7 +2,7 @@
 
 The accuracy contract and the step rule are ``step.py``'s; this module plans the sub-steps per set,
 runs the kernel per group of sets that share a step (a set's numbers do not depend on which rows it is
-run with), verifies by step doubling and refines where ``step.py`` says so, in calls small enough that
+run with), verifies by step halving and refines where ``step.py`` says so, in calls small enough that
 Ctrl-C is honoured within about a second.
 """
 from __future__ import annotations
