@@ -125,7 +125,8 @@ strokes, development seeds 1-2 of the LuGre single left 24 and 43 noise floors t
 of 87 and 237). The timing case took 13.1 s (first use 64 s), the run 3.6 min: the host is faster. Rerun after
 the summaries gained readings of the fitted values (``Effect.reading``; no number moves): every
 verdict and shrink the same, the timing case 13.1 s (first use 65 s), the run 8.8 min (the effect
-modules' sources changed, so every kernel was compiled afresh). These are the published results.
+modules' sources changed, so every kernel was compiled afresh). Those were the published results until the
+accuracy contract's run at the end of this history.
 Then (2026-12-24, developed on seeds 1-2, then run here, then reverted) a one-candidate fit also
 polished from its scan's best point with the baseline at its nominal point (on a development seed
 of the Hertz clearance single the baseline had bent its chain and friction to stand in for the
@@ -134,7 +135,18 @@ verdicts better, none worse. Run here it named 5/10 compound sets exactly (9203 
 rung; 9204 and 9205 lost their third rungs, 9205 to unexplained; 9506 lost its second), much of it
 through the noise floor, which takes the seat noise density as the least over the baseline's and
 every candidate's residual and so moved with the other fits (by 2.1x on 9205). With both runs
-together the evidence was against it, and it was reverted: a decision taken on these seeds.
+together the evidence was against it, and it was reverted: a decision taken on these seeds. Then
+(2026-12-24, issue 28; nothing in the diagnosis changed) the simulation core gained its accuracy
+contract: every set is verified by a second run at half the step and refined or flagged where it is
+more than 0.5 % RMS off, and frame_mode's rate estimate took the suspension's damping and friction
+slope. Run here: compound sets named exactly 7/10, other-form singles 10/11, no false none,
+proposed tests 4/4, as before; one verdict moved: 9204 (LuGre + progressive stop + tanh damper)
+stops at end_stop + digressive_damping, ambiguous with hysteresis and frame_mode (its hysteresis
+rung, which stood for the LuGre friction, no longer passes), so its friction is now missed where
+hysteresis stood in for it. 9107's cantilever frame leaves 89.9 noise floors where it left 97.4.
+The timing case took 57.6 s (first use 139 s) against 13.1 s: the verification costs about twice
+the simulation again, and the fits simulate most of the time; the run 14 min. The 60 s target
+holds by 2.4 s. These are the published results.
 
     python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (7-15 minutes on 2 cores)
 """
