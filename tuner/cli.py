@@ -476,7 +476,8 @@ def _simulate(args):
     if r.unstable[0]:
         raise TunerInputError("these parameters cannot be integrated stably with the fixed step" + (
             f" or within the accuracy contract ({r.contract})" if r.inaccurate is not None and r.inaccurate[0] else ""),
-                              where="--set", fix="check the damper and bushing values (K_b/C must stay below ~2000 1/s)")
+                              where="--set", fix="check the damper and bushing values: a chain rate K_b/C beyond about 5e4 1/s (at 200 Hz) needs more than "
+                                  "the 32x the default sub-steps the core refines to")
     out = Recording(rec.time, rec.base_acc, r["seat_acc"][0], r["travel"][0], source=str(args.out))
     save_recording_csv(out, args.out)
     from .signals.paper import paper_wrms

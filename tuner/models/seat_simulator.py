@@ -11,6 +11,8 @@ from . import seat
 # within 0.1 % relative RMS of a DOP853 rtol=1e-10 reference on the bundled records (measured in
 # tests/test_seat_simulator.py) and keeps RK4 stable (h*lambda < 1) for every parameter set inside
 # Table 1's bounds of 001, whose stiffest mode is the bushing-damper chain K_b/C_2 <= 750 1/s.
+# It is the largest step, not the only one: the core verifies every set by step halving and refines
+# a set that misses its accuracy contract, up to 32x the sub-steps (tuner.simulation.step).
 MAX_STEP_S = 1.25e-3
 SeatResponse = Response
 fastest_rate = seat.fastest_rate
