@@ -474,8 +474,9 @@ def _simulate(args):
         raise TunerInputError(str(exc), where="--set", fix="use the parameter names listed") from None
     r = simulate_seat(params, rec.base_acc, rec.fs_hz)
     if r.unstable[0]:
-        raise TunerInputError("these parameters cannot be integrated stably with the fixed step" + (
-            f" or within the accuracy contract ({r.contract})" if r.inaccurate is not None and r.inaccurate[0] else ""),
+        inaccurate = r.inaccurate is not None and r.inaccurate[0]
+        raise TunerInputError(f"these parameters cannot be simulated within the accuracy contract: {r.contract}"
+                              if inaccurate else "these parameters cannot be integrated stably",
                               where="--set", fix="check the damper and bushing values: a chain rate K_b/C beyond about 5e4 1/s (at 200 Hz) needs more than "
                                   "the 32x the default sub-steps the core refines to")
     out = Recording(rec.time, rec.base_acc, r["seat_acc"][0], r["travel"][0], source=str(args.out))
