@@ -164,7 +164,6 @@ class _Plan:
     def run_all(self, batch, ratio):
         self.out = np.empty((int(batch.want.sum()), self.n, batch.n_t))
         active = ~(self.rejected | self.inaccurate)
-        self.running = batch.model.running_rate
         self.run_groups(batch, np.flatnonzero(active))
         if batch.model.running_rate:
             self._refine_running(batch, active)
@@ -285,7 +284,7 @@ def _run(kernel, model, args, n, threads, per_row=1):
     n_chunks = math.ceil(n / model.chunk)
     n_threads = max(1, min(int(threads) if threads else (os.cpu_count() or 1), n_chunks))
     ranges = _ranges(n, max(per_call, model.chunk), model.chunk)
-    if n_threads == 1 or len(ranges) == 1 and n_threads == 1:
+    if n_threads == 1:
         for a, b in ranges:
             kernel(*args, a, b)
         return
