@@ -237,6 +237,11 @@ def test_a_huge_declared_shape_is_refused_before_anything_is_allocated(problem, 
                 zf.writestr(k + ".npy", member.getvalue())
         zf.writestr("X.npy", _npy_header(shape) + b"\0" * 64)       # 8 GB and more declared, 64 bytes there
     path.write_bytes(buf.getvalue())
+    _refused_within_64_mib(problem, path)
+
+
+def _refused_within_64_mib(problem, path):
+    """Resuming from ``path`` is refused, naming it, with less than 64 MiB allocated on the way."""
     tracemalloc.start()
     try:
         with pytest.raises(TunerInputError, match="c.npz"):
@@ -256,14 +261,7 @@ def test_a_zip_bomb_member_is_refused_from_the_zip_directory(problem, tmp_path):
             for _ in range(2 ** 28 // len(chunk)):
                 member.write(chunk)
     assert path.stat().st_size < 16 * 2 ** 20
-    tracemalloc.start()
-    try:
-        with pytest.raises(TunerInputError, match="c.npz"):
-            _resume(problem, path)
-        peak = tracemalloc.get_traced_memory()[1]
-    finally:
-        tracemalloc.stop()
-    assert peak < 64 * 2 ** 20, peak
+    _refused_within_64_mib(problem, path)
 
 
 # ------------------------------------------------------------------------------- --warm-start
