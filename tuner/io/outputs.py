@@ -52,7 +52,6 @@ import errno
 import json
 import os
 import re
-import secrets
 import shutil
 import socket
 import stat
@@ -99,7 +98,8 @@ def _oserror(path, flag: str, exc: OSError, fix: str | None = None):
 
 def _probe(directory: Path, name: str, flag: str, shown) -> None:
     """Create and delete a file named as atomic_path's temporary for ``name`` in ``directory``."""
-    probe = directory / f".{name}.tmp-{secrets.token_hex(4)}{Path(name).suffix}"
+    from .atomic import temporary_name
+    probe = directory / temporary_name(name)
     try:
         fd = os.open(probe, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o600)
         os.close(fd)
