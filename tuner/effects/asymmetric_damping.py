@@ -99,4 +99,4 @@ def reading(values: dict, baseline: dict) -> str:
 EFFECT = Effect(NAME, "different damping in rebound and compression", PARAMETERS, (), "force", hook, __name__,
                 fastest_rate, reading=reading,
                 redundant_in={"seat": "C_1, C_2", "air_seat": "the damper table's two sides"},
-                requires=("C_s",), regime_hint="the sign of the relative velocity")
+                requires=("C_s",), regime_hint="the sign of the relative velocity", place="damper")

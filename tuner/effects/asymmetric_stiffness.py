@@ -53,4 +53,4 @@ def fastest_rate(coef, eff, fscale):
 
 
 EFFECT = Effect(NAME, "asymmetric (gas-law) spring", PARAMETERS, (), "force", hook, __name__, fastest_rate,
-                regime_hint="large travel, on one side more than the other")
+                regime_hint="large travel, on one side more than the other", place="main_spring")

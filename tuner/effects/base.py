@@ -116,7 +116,9 @@ class Effect(HasParameters):
     ``requires`` lists baseline features the effect acts on (e.g. "damper_chain"); ``reading``
     (optional), ``reading(values, baseline) -> str`` (each a dict name -> float: the effect's fitted values and
     the baseline's refitted with it): the fitted values in an engineer's words, for an effect whose
-    parameters do not read as they stand (a signed valve, a share, a stiffness to compare)."""
+    parameters do not read as they stand (a signed valve, a share, a stiffness to compare);
+    ``place``: where in the seat it acts; ``read_shape`` (optional): its fit read as a place and a
+    shape class with the fitted curve (``tuner.effects.shapes``; None: ``shapes.library`` reads it)."""
 
     name: str
     description: str
@@ -130,8 +132,13 @@ class Effect(HasParameters):
     requires: tuple = ()
     regime_hint: str = ""           # where in the data the effect shows, for reports
     reading: Callable | None = None
+    place: str = ""                 # where in the chain it acts (``tuner.effects.shapes.reading.PLACES``)
+    read_shape: Callable | None = None   # read_shape(values, baseline, context) -> ShapeReading (shapes/)
 
     def __post_init__(self):
+        from .shapes.reading import PLACES
+        if self.place and self.place not in PLACES:
+            raise ValueError(f"effect {self.name}: place must be one of {PLACES}, got {self.place!r}")
         if self.stage not in STAGES:
             raise ValueError(f"effect {self.name}: stage must be one of {STAGES}, got {self.stage!r}")
         if self.states and self.stage not in ("force", "pan", "base"):

@@ -87,4 +87,4 @@ def reading(values: dict, baseline: dict) -> str:
 
 EFFECT = Effect(NAME, "damper mounted through a compliant bushing", PARAMETERS, ("mount_defl_m",), "force", hook, __name__,
                 fastest_rate, reading=reading, redundant_in={"seat": "K_b"}, requires=("C_s",),
-                regime_hint="above the mount corner frequency")
+                regime_hint="above the mount corner frequency", place="damper_mount")

@@ -45,4 +45,4 @@ def fastest_rate(coef, eff, fscale):
 
 
 EFFECT = Effect(NAME, "Coulomb friction with its Stribeck peak", PARAMETERS, (), "force", hook, __name__, fastest_rate,
-                redundant_in={"seat": "F_0"}, regime_hint="near-zero relative velocity")
+                redundant_in={"seat": "F_0"}, regime_hint="near-zero relative velocity", place="pivots")

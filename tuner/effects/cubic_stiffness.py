@@ -25,4 +25,4 @@ def fastest_rate(coef, eff, fscale):
 
 
 EFFECT = Effect(NAME, "progressive (cubic) spring", PARAMETERS, (), "force", hook, __name__, fastest_rate,
-                redundant_in={"seat": "K_s3"}, regime_hint="large travel")
+                redundant_in={"seat": "K_s3"}, regime_hint="large travel", place="main_spring")

@@ -37,4 +37,4 @@ def fastest_rate(coef, eff, fscale):
 
 
 EFFECT = Effect(NAME, "damper blow-off above a knee velocity", PARAMETERS, (), "chain_rate", hook, __name__, fastest_rate,
-                requires=("damper_chain",), regime_hint="large relative velocity")
+                requires=("damper_chain",), regime_hint="large relative velocity", place="damper")

@@ -107,4 +107,4 @@ def reading(values: dict, baseline: dict) -> str:
 
 
 EFFECT = Effect(NAME, "bump stops beyond a clearance", PARAMETERS, (), "force", hook, __name__, fastest_rate,
-                regime_hint="large travel (beyond the clearance)", reading=reading)
+                regime_hint="large travel (beyond the clearance)", reading=reading, place="main_spring")

@@ -48,6 +48,8 @@ class Fault(HasParameters):
     regime_hint: str = ""
     stage: str = "fault"
     states: tuple = ()
+    place: str = "sensor"
+    read_shape: callable = None
 
     def applies_to(self, baseline) -> tuple[bool, str]:
         return True, ""

@@ -51,4 +51,4 @@ def fastest_rate(coef, eff, fscale):
 
 
 EFFECT = Effect(NAME, "a structural resonance of the seat frame between base and suspension", PARAMETERS,
-                ("frame_defl_m", "frame_rate_m_s"), "base", hook, __name__, fastest_rate, regime_hint="above 8 Hz")
+                ("frame_defl_m", "frame_rate_m_s"), "base", hook, __name__, fastest_rate, regime_hint="above 8 Hz", place="frame")

@@ -28,4 +28,4 @@ def hook(y, half_gap):
 
 
 EFFECT = Effect(NAME, "backlash in the damper linkage or its bushings", PARAMETERS, (), "deflection", hook, __name__,
-                requires=("damper_chain",), regime_hint="small amplitude and velocity reversals")
+                requires=("damper_chain",), regime_hint="small amplitude and velocity reversals", place="damper_mount")

@@ -40,4 +40,4 @@ def fastest_rate(coef, eff, fscale):
 
 
 EFFECT = Effect(NAME, "rate-independent rubber hysteresis (Dahl)", PARAMETERS, ("z_hyst",), "force", hook, __name__,
-                fastest_rate, regime_hint="small amplitude and reversals")
+                fastest_rate, regime_hint="small amplitude and reversals", place="pivots")

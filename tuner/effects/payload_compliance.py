@@ -57,4 +57,4 @@ def fastest_rate(coef, eff, fscale):
 
 EFFECT = Effect(NAME, "a pan mass plus a payload on a spring-damper (sandbags, cushion)", PARAMETERS,
                 ("payload_rel_m", "payload_rel_vel_m_s"), "pan", hook, __name__, fastest_rate,
-                regime_hint="around and above the payload frequency")
+                regime_hint="around and above the payload frequency", place="cushion")

@@ -34,4 +34,4 @@ def fastest_rate(coef, eff, fscale):
 
 
 EFFECT = Effect(NAME, "static friction above the Coulomb level (Stribeck)", PARAMETERS, (), "force", hook, __name__,
-                fastest_rate, requires=("friction",), regime_hint="near-zero relative velocity")
+                fastest_rate, requires=("friction",), regime_hint="near-zero relative velocity", place="pivots")
