@@ -62,3 +62,51 @@ def test_refusals():
         ShapeReading("seat_belt", "linear", "")
     with pytest.raises(ValueError, match="shape"):
         ShapeReading("main_spring", "wobbly", "")
+
+
+# the library's effects read by their fitted curves (tuner.effects.shapes.library) -----------------
+SEAT = dict(m=65.0, K_s1=12e3, K_s3=2.12e6, K_b=50e3, C_s=100.0, C_1=600.0, C_2=200.0, F_0=10.0)
+LINEAR = dict(m=65.0, K_s1=20e3, K_s3=0.0, K_b=0.0, C_s=800.0, C_1=1.0, C_2=1.0, F_0=0.0)
+RANGE = {"travel_max_m": 0.025, "velocity_max_m_s": 0.3}
+
+
+def _read(name, baseline=SEAT, **values):
+    from tuner.effects import get_effect
+    from tuner.effects.shapes import read
+    effect = get_effect(name)
+    return read(effect, {p.name: values.get(p.name, p.off) for p in effect.parameters}, baseline, RANGE)
+
+
+@pytest.mark.parametrize("name, values, baseline, place, shape", [
+    ("end_stop", dict(gap_m=0.012, k_stop_N_per_m=150e3, rebound_gap_ratio=1.0), SEAT, "main_spring", "knee"),
+    ("end_stop", dict(gap_m=0.012, k_stop_N_per_m=150e3, rebound_gap_ratio=6.0), SEAT, "main_spring", "asymmetric"),
+    ("end_stop", dict(gap_m=0.035, k_stop_N_per_m=150e3), SEAT, "main_spring", "linear"),     # beyond the travel
+    ("cubic_stiffness", dict(k3_N_per_m3=2e7), LINEAR, "main_spring", "hardening"),
+    ("digressive_damping", dict(v_knee_m_s=0.06, slope_ratio=0.25), SEAT, "damper", "softening"),
+    ("asymmetric_damping", dict(asymmetry=0.4), LINEAR, "damper", "asymmetric"),
+    ("stiction", dict(F_static_excess_N=25.0, v_stribeck_m_s=0.01), SEAT, "pivots", "stick_slip"),
+    ("coulomb_friction", dict(F_coulomb_N=30.0), LINEAR, "pivots", "stick_slip"),
+    ("hysteresis", dict(F_hyst_N=30.0, delta_hyst_m=1e-3), SEAT, "pivots", "hysteretic"),
+    ("free_play", dict(half_gap_m=1e-3), SEAT, "damper_mount", "dead_zone"),
+])
+def test_library_effects_read_as_their_fitted_curves_show(name, values, baseline, place, shape):
+    from tuner.effects import get_effect
+    known = {p.name for p in get_effect(name).parameters}
+    assert set(values) <= known, f"{name} has no parameter {set(values) - known}"
+    reading = _read(name, baseline, **values)
+    assert (reading.place, reading.shape) == (place, shape), reading.sentence
+
+
+def test_the_baselines_own_form_is_no_finding():
+    # 001's damper is C_1 in rebound and C_2 in compression, its spring cubic: with the effect off, the
+    # place's curve is the baseline's and reads linear, relative to the baseline
+    assert _read("asymmetric_damping", SEAT).shape == "linear"
+    assert _read("cubic_stiffness", dict(SEAT, K_s3=9e6)).shape == "linear"
+
+
+def test_a_stop_reads_where_it_sits():
+    r = _read("end_stop", SEAT, gap_m=0.012, k_stop_N_per_m=150e3, rebound_gap_ratio=1.0)
+    assert 0.010 <= r.numbers["knee_positive"] <= 0.014
+    assert "12 mm" in r.sentence or "11 mm" in r.sentence or "13 mm" in r.sentence
+    curve = r.curves[0].to_dict()
+    assert curve["against"] == "deflection" and len(curve["x"]) == len(curve["force"]) == len(curve["baseline"])

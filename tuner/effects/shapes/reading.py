@@ -87,8 +87,9 @@ def rates(x, force) -> np.ndarray:
 
 
 def _side(x, k, sign):
-    """(mean rate at the end of one side, where the rate rise of that side happens: the |x| at which
-    20 % and 80 % of the rise from the middle are reached)."""
+    """(mean rate at the end of one side, where the rate change of that side happens: the |x| at which
+    20 % and 80 % of the rise from the middle -- or of the fall, for a side that softens -- are
+    reached)."""
     a = np.abs(x)
     sel = (np.sign(x) == sign) | (x == 0)
     xs, ks = a[sel], k[sel]
@@ -97,24 +98,47 @@ def _side(x, k, sign):
     top = xs.max()
     end = float(np.mean(ks[xs >= END_SHARE * top]))
     mid = float(np.mean(ks[xs <= MIDDLE_SHARE * top]))
-    rise = np.maximum.accumulate(ks - mid)
+    sign = 1.0 if end >= mid else -1.0
+    rise = np.maximum.accumulate(sign * (ks - mid))
     total = rise[-1]
     if total <= 0:
         return end, (math.nan, math.nan)
     return end, (float(np.interp(0.2 * total, rise, xs)), float(np.interp(0.8 * total, rise, xs)))
 
 
-def classify_curve(x, force, *, against: str = "deflection") -> tuple[str, dict]:
+def relative_to(x, force, baseline) -> np.ndarray:
+    """``force`` as the baseline would be had it been linear: each point scaled by the baseline's
+    middle rate times x over the baseline's force there. The class then says what the fit changed
+    of the baseline's own form (001's damper is C_1 in rebound and C_2 in compression, its spring
+    cubic: neither is a finding), and a linear baseline leaves the curve as it is."""
+    x, f, b = (np.asarray(a, dtype=float) for a in (x, force, baseline))
+    top = float(np.max(np.abs(x)))
+    middle = np.abs(x) <= MIDDLE_SHARE * top
+    k_b = float(np.mean(rates(x, b)[middle]))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scale = np.where(np.abs(b) > 1e-12 * max(float(np.max(np.abs(b))), 1e-300), k_b * x / b, 1.0)
+    if not k_b > 0 or not np.all(np.isfinite(scale)) or np.any(scale <= 0):
+        return f
+    return f * scale
+
+
+def classify_curve(x, force, *, against: str = "deflection", baseline=None, rest_rate: float = 0.0
+                   ) -> tuple[str, dict]:
     """(shape class, numbers) of a total force curve over a symmetric-ish grid ``x`` (increasing, holding
     both signs). Elastic and damping curves read alike: rates in the middle and at each end, a dead
     zone (a sharp rise from next to no rate), a knee (80 % of the rise within ``KNEE_SPAN`` of the side), and for ``against="velocity"`` a stick-slip
     step at zero speed (the force at 1 % of the speed range a tenth of the largest or more; pass ``curve_grid``'s points). Numbers: SI
     rates ``rate_middle``, ``rate_positive``, ``rate_negative``, ``knee_positive``/``knee_negative``
     (where 20 % of the side's rise is reached), ``ratio_positive``/``ratio_negative`` (end rate over
-    the middle's)."""
+    the middle's). ``baseline``: the baseline's own force at the same points; the class is then read
+    from ``relative_to`` (what the fit changed of the baseline's form), the numbers too. ``rest_rate``:
+    a dead zone also needs the middle rate below this [N/m] (a spring: the rate that would hold the
+    seat's mass at 0.5 Hz; a stiff stop 10x its spring is a knee, not free play)."""
     x, f = np.asarray(x, dtype=float), np.asarray(force, dtype=float)
     if x.ndim != 1 or x.size < 9 or not (x.min() < 0 < x.max()):
         raise ValueError("a curve needs at least 9 points on both sides of zero")
+    if baseline is not None:
+        f = relative_to(x, f, baseline)
     k = rates(x, f)
     top = float(np.max(np.abs(x)))
     numbers = {}
@@ -136,7 +160,7 @@ def classify_curve(x, force, *, against: str = "deflection") -> tuple[str, dict]
     numbers |= {"ratio_positive": r_p, "ratio_negative": r_n}
     sharp = [(b - a) <= KNEE_SPAN * top for a, b in ((kn_p, kn80_p), (kn_n, kn80_n)) if math.isfinite(a)]
     sharp = bool(sharp) and all(sharp)
-    if sharp and mid < DEAD_ZONE_SHARE * min(k_pos, k_neg):
+    if sharp and mid < DEAD_ZONE_SHARE * min(k_pos, k_neg) and (rest_rate <= 0 or mid < rest_rate):
         return "dead_zone", numbers
     harder = (r_p >= RATE_CHANGE, r_n >= RATE_CHANGE)
     softer = (r_p <= 1.0 / RATE_CHANGE, r_n <= 1.0 / RATE_CHANGE)
