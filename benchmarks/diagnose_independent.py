@@ -224,6 +224,40 @@ def score(expected, acceptable: dict, verdict_effect: str, ladder: list) -> dict
             "truth_among_ambiguous": bool(truth_among), "ambiguous": any(e["ambiguous_with"] for e in ladder)}
 
 
+def score_by_shape(places: dict, verdict_effect: str, ladder: list) -> dict:
+    """Issue 31's score: a verdict is right when every truth element (``places``: element -> (place,
+    acceptable shape classes)) is read by a named entry at its place with one of its shape classes,
+    and no named entry is at a place or of a shape no element allows; ``place_right`` the same with the
+    places alone; ``shape_truth_among_ambiguous``: every element's place among the named entries' places
+    and their ambiguities' (``ambiguous_with`` names at the same place, ``ambiguous_places``), no named
+    place the truth does not hold. A null case (no element) is right only with ``none``."""
+    from tuner.effects import EFFECTS
+    from tuner.effects.faults import FAULTS
+    explained = verdict_effect not in ("none", "unexplained")
+    named = [(e.get("place"), e.get("shape")) for e in ladder] if explained else []
+    if not places:
+        ok = verdict_effect == "none"
+        return {"named_shapes": [], "shape_right": ok, "place_right": ok, "shape_truth_among_ambiguous": ok}
+    truth = list(places.values())
+
+    def fits(p, s):
+        return any(p == pl and s in shapes for pl, shapes in truth)
+
+    shape_right = (explained and all(any(p == pl and s in shapes for p, s in named) for pl, shapes in truth)
+                   and all(fits(p, s) for p, s in named))
+    truth_places = {pl for pl, _ in truth}
+    named_places = {p for p, _ in named}
+    place_right = explained and truth_places <= named_places and named_places <= truth_places
+    place_of = {n: e.place for n, e in EFFECTS.items()} | {n: f.place for n, f in FAULTS.items()}
+    among = set(named_places)
+    if explained:
+        for e in ladder:
+            among |= {place_of.get(n) for n in e.get("ambiguous_with", ())}
+            among |= {a["place"] if isinstance(a, dict) else a for a in e.get("ambiguous_places", ())}
+    return {"named_shapes": [list(x) for x in named], "shape_right": bool(shape_right), "place_right": bool(place_right),
+            "shape_truth_among_ambiguous": bool(explained and truth_places <= among and named_places <= truth_places)}
+
+
 def run_proposal(case, rep) -> dict | None:
     """The proposed test run on the truth: which fitted model it favours, and whether the diagnosis's
     bootstrap rule separates them on it."""
@@ -264,6 +298,7 @@ def run_case(spec) -> dict:
            "singles": [(c.effect, c.excess_shrink_pct) for c in rep.candidates[:4]],
            "make_s": t_make, "diagnosis_s": t_diag, "truth": case.to_dict()}
     res.update(score(case.expected, case.acceptable, v["effect"], v["effects"]))
+    res.update(score_by_shape(case.places, v["effect"], v["effects"]))
     res["proposal"] = run_proposal(case, rep)
     return res
 

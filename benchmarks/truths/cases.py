@@ -52,6 +52,7 @@ class IndependentCase:
     holdout: tuple
     conditions: dict = dataclass_field(default_factory=dict)
     seat: object = dataclass_field(default=None, repr=False, compare=False)   # the truth's SeatODE
+    places: dict = dataclass_field(default_factory=dict)   # truth element -> (place, acceptable shape classes)
 
     def measure(self, base_acc, fs_hz: float, rng: np.random.Generator, noise: field.NoiseModel = field.DEFAULT_NOISE):
         """The truth on another input (e.g. a proposed rig test), measured with the same sensor noise
@@ -64,6 +65,7 @@ class IndependentCase:
                 "forms": [list(f) for f in self.forms], "faults": [list(f) for f in self.faults],
                 "truth": self.truth, "expected": sorted(self.expected),
                 "acceptable": {k: sorted(v) for k, v in self.acceptable.items()},
+                "places": {k: [p, list(s)] for k, (p, s) in self.places.items()},
                 "train": [r.name for r in self.train], "holdout": [r.name for r in self.holdout],
                 "conditions": self.conditions}
 
@@ -131,12 +133,14 @@ def make_independent_case(forms, faults=(), *, baseline: str = "seat", strength:
     expected = frozenset([get_form(n).expected_for(baseline) for n, _ in form_pairs] + [n for n, _ in fault_pairs])
     acceptable = {n: get_form(n).acceptable_for(baseline) for n, _ in form_pairs}
     acceptable.update({n: frozenset((n,)) for n, _ in fault_pairs})
+    places = {n: (get_form(n).place, tuple(get_form(n).shapes)) for n, _ in form_pairs}
+    places.update({n: faults_mod.PLACE_SHAPES[n] for n, _ in fault_pairs})
     label = "+".join(f"{n}@{s:g}" for n, s in form_pairs + fault_pairs) or "none"
     truth = {"baseline": base, "forms": {n: el.params for (n, _), el in zip(form_pairs, elements)},
              "faults": fault_truth}
     return IndependentCase(name or f"{baseline}:{label}#{seed}", baseline, int(seed), form_pairs, fault_pairs,
                            truth, expected, acceptable, tuple(records[:len(train)]), tuple(records[len(train):]),
-                           cond_info, seat)
+                           cond_info, seat, places)
 
 
 def _entry(kind, baseline, forms, faults=()):

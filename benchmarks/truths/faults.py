@@ -93,3 +93,8 @@ def apply_faults(base_acc, seat_acc, fs_hz: float, faults: dict, rng: np.random.
     if "base_drift" in faults:
         base = base + drift(base.size, fs_hz, faults["base_drift"], rng)
     return base, seat
+
+
+# where a fault sits and the shape class a reading of it names (issue 31's scoring by place and shape)
+PLACE_SHAPES = {"gain_error": ("sensor", ("gain_error",)), "time_skew": ("sensor", ("time_skew",)),
+                "base_drift": ("sensor", ("drift",))}

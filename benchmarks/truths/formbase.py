@@ -9,6 +9,10 @@ A form is an ``Element`` of ``seat_ode`` with its description as class attribute
     also_acceptable  physically neighbouring library names (tuple, or dict {baseline: tuple})
     baselines        the baselines it applies to
     units            parameter name -> SI unit
+    place, shapes    where in the seat the law acts (main_spring, damper, damper_mount, cushion, frame,
+                     pivots) and the shape classes its force shows (hardening, knee, asymmetric, ...):
+                     a verdict is right for it when a named entry has this place and one of these
+                     shapes (issue 31), whatever the library module is called
     exact_off        True when ``off_params`` reproduces the baseline exactly (forms that replace a
                      baseline law at the same level, e.g. LuGre for 001's Coulomb F_0, are not
                      exact); a dict {baseline: bool} when it depends on the baseline
@@ -37,6 +41,8 @@ class Form(Element):
     baselines: tuple = ("seat", "seat_linear")
     units: dict = {}
     exact_off: object = True
+    place: str = ""
+    shapes: tuple = ()
 
     def __init__(self, params: dict, base: dict):
         unknown = set(params) - set(self.units)

@@ -38,6 +38,7 @@ class HuntCrossleyStop(Form):
     penetration, k_sec5 [N/m] = k (5 mm)^(n-1). n = 1.5 (Hertz, a rounded rubber buffer)."""
 
     name, family, expected = "hunt_crossley_stop", "end_stop", "end_stop"
+    place, shapes = 'main_spring', ('knee', 'hardening')
     also_acceptable = {"seat_linear": ("cubic_stiffness",)}
     units = {"gap_compression_m": "m", "gap_rebound_m": "m", "k_sec5_N_per_m": "N/m", "exponent": "-",
              "restitution": "-"}
@@ -69,6 +70,7 @@ class KelvinVoigtStop(Form):
     mass. Symmetric clearances. Differs from tuner's stop by the dashpot and the jump."""
 
     name, family, expected = "kelvin_voigt_stop", "end_stop", "end_stop"
+    place, shapes = 'main_spring', ('knee', 'hardening')
     also_acceptable = {"seat_linear": ("cubic_stiffness",)}
     units = {"gap_m": "m", "k_N_per_m": "N/m", "c_N_s_per_m": "N s/m"}
     OFF = {"k_N_per_m": 0.0, "c_N_s_per_m": 0.0}
@@ -99,6 +101,7 @@ class ProgressiveBumpStop(Form):
     No damping, no rebound stop: an asymmetric stop the symmetric library stop can only approximate."""
 
     name, family, expected = "progressive_bump_stop", "end_stop", "end_stop"
+    place, shapes = 'main_spring', ('asymmetric',)
     also_acceptable = {"seat_linear": ("cubic_stiffness", "asymmetric_damping")}
     units = {"gap_m": "m", "k1_N_per_m": "N/m", "d_progressive_m": "m"}
     RANGES = {"gap_m": (0.014, 0.008), "k1_N_per_m": ("geo", 15e3, 40e3), "d_progressive_m": 0.006}
@@ -134,6 +137,7 @@ class SmoothDeadZoneChain(_FreePlay):
     does not stroke. Smooth (C-infinity) where tuner's dead zone has corners."""
 
     name = "smooth_dead_zone_chain"
+    place, shapes = 'damper_mount', ('dead_zone',)
     units = {"half_gap_m": "m"}
     RANGES = {"half_gap_m": ("geo", 0.4e-3, 1.5e-3)}
     OFF = {"half_gap_m": 0.0}
@@ -161,6 +165,7 @@ class HertzClearanceChain(_FreePlay):
     unlike tuner's linear bushing after the gap. Off: b = 0, n = 1 (the baseline's linear bushing)."""
 
     name = "hertz_clearance_chain"
+    place, shapes = 'damper_mount', ('dead_zone',)
     units = {"clearance_m": "m", "exponent": "-"}
     RANGES = {"clearance_m": ("geo", 0.3e-3, 1.2e-3), "exponent": 1.5}
     OFF = {"clearance_m": 0.0, "exponent": 1.0}

@@ -40,6 +40,7 @@ class PowerLawBlowoff(_Digressive):
     Off: n = 1."""
 
     name = "power_law_blowoff"
+    place, shapes = 'damper', ('softening',)
     units = {"v_knee_m_s": "m/s", "exponent": "-"}
     RANGES = {"v_knee_m_s": (0.10, 0.05), "exponent": (0.6, 0.35)}
     OFF = {"exponent": 1.0}
@@ -65,6 +66,7 @@ class TanhDamper(_Digressive):
     to the root). Off: r = 1."""
 
     name = "tanh_damper"
+    place, shapes = 'damper', ('softening',)
     units = {"slope_ratio": "-", "v_saturation_m_s": "m/s"}
     RANGES = {"slope_ratio": (0.5, 0.2), "v_saturation_m_s": (0.10, 0.05)}
     OFF = {"slope_ratio": 1.0}
@@ -103,6 +105,7 @@ class ReboundOrificeDamper(Form):
     tests the search, no longer a form the library lacks."""
 
     name, family, expected = "rebound_orifice_damper", "asymmetric_damping", "asymmetric_damping"
+    place, shapes = 'damper', ('asymmetric',)
     also_acceptable = ()
     baselines = ("seat_linear",)
     slot = "viscous"
@@ -131,6 +134,7 @@ class CompressionBlowoffDamper(Form):
     quarter of the knee speed: this form's sharp knee is what is left of the difference."""
 
     name, family, expected = "compression_blowoff_damper", "asymmetric_damping", "asymmetric_damping"
+    place, shapes = 'damper', ('asymmetric',)
     also_acceptable = ()
     baselines = ("seat_linear",)
     slot = "viscous"
@@ -181,6 +185,7 @@ class ProgressiveMaxwellMount(_Mount):
     library lacks."""
 
     name = "progressive_maxwell_mount"
+    place, shapes = 'damper_mount', ('frequency_dependent', 'hardening')
     units = {"k_mount_N_per_m": "N/m", "y0_m": "m"}
     RANGES = {"k_mount_N_per_m": ("geo", 80e3, 25e3), "y0_m": 1.5e-3}
     OFF = {"k_mount_N_per_m": math.inf}
@@ -207,6 +212,7 @@ class JeffreysMount(_Mount):
     exactly: a case of it tests the search, no longer a form the library lacks."""
 
     name = "jeffreys_mount"
+    place, shapes = 'damper_mount', ('frequency_dependent',)
     units = {"k_mount_N_per_m": "N/m", "c_mount_N_s_per_m": "N s/m"}
     OFF = {"k_mount_N_per_m": math.inf, "c_mount_N_s_per_m": 0.0}
 

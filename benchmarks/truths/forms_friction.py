@@ -60,6 +60,7 @@ class LuGreFriction(_StribeckFriction):
     on gravel by 2 %); on seat_linear: F_c = F_s = 0."""
 
     name = "lugre_friction"
+    place, shapes = 'pivots', ('stick_slip', 'hysteretic')
     state_scales = (1e-5,)
     units = {"F_coulomb_N": "N", "F_static_N": "N", "v_stribeck_m_s": "m/s", "sigma0_N_per_m": "N/m",
              "sigma1_N_s_per_m": "N s/m"}
@@ -100,6 +101,7 @@ class KarnoppStribeckFriction(_StribeckFriction):
     control handles the switches."""
 
     name = "karnopp_stribeck_friction"
+    place, shapes = 'pivots', ('stick_slip',)
     units = {"F_coulomb_N": "N", "F_static_N": "N", "v_stribeck_m_s": "m/s", "v_window_m_s": "m/s"}
     EXTRA = {"v_stribeck_m_s": 0.005, "v_window_m_s": 5e-4}
     TAU_STICK_S = 1e-3
@@ -131,6 +133,7 @@ class DahlFriction(Form):
     there: F_c = F_0, delta = 0.05 mm (near-Coulomb, not exact)."""
 
     name, family = "dahl_friction", "friction"
+    place, shapes = 'pivots', ('hysteretic', 'stick_slip')
     expected = {"seat": "hysteresis", "seat_linear": "coulomb_friction"}
     also_acceptable = {"seat": ("stiction",), "seat_linear": ("hysteresis", "stiction")}
     slot = "friction"
@@ -174,6 +177,7 @@ class BoucWenHysteresis(Form):
     unloading at the initial stiffness (Masing-like), unlike tuner's Dahl loop. Extra state w [-]."""
 
     name, family, expected = "bouc_wen_hysteresis", "hysteresis", "hysteresis"
+    place, shapes = 'pivots', ('hysteretic',)
     also_acceptable = {"seat": ("stiction",), "seat_linear": ("coulomb_friction", "stiction")}
     state_scales = (1.0,)
     units = {"F_y_N": "N", "delta_m": "m", "n": "-", "beta": "-", "gamma": "-"}
@@ -202,6 +206,7 @@ class IwanHysteresis(Form):
     a few per cent of delta_i it is elastic-perfectly-plastic. Extra states e_1..e_4 [m]."""
 
     name, family, expected = "iwan_hysteresis", "hysteresis", "hysteresis"
+    place, shapes = 'pivots', ('hysteretic',)
     also_acceptable = {"seat": ("stiction",), "seat_linear": ("coulomb_friction", "stiction")}
     n_elements = 4
     state_scales = (1e-3,) * 4

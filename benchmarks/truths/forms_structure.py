@@ -68,6 +68,7 @@ class ZenerFoam(_Payload):
     frequency-independent spring and dashpot). f_static = sqrt(k_e / m_p) / 2 pi. Off: m_p = 0."""
 
     name = "zener_foam"
+    place, shapes = 'cushion', ('frequency_dependent',)
     units = {"m_payload_kg": "kg", "f_static_hz": "Hz", "k_ratio": "-", "tau_s": "s"}
     RANGES = {"m_payload_kg": (35.0, 50.0), "f_static_hz": (7.0, 4.5), "k_ratio": 1.0, "tau_s": 0.015}
     OFF = {"m_payload_kg": 0.0}
@@ -98,6 +99,7 @@ class NonlinearFoam(_Payload):
     c_v = 0.1 sqrt(k_t m_p). Off: m_p = 0."""
 
     name = "nonlinear_foam"
+    place, shapes = 'cushion', ('hardening', 'frequency_dependent')
     units = {"m_payload_kg": "kg", "f_tangent_hz": "Hz", "k_maxwell_ratio": "-", "tau_s": "s",
              "zeta_viscous": "-"}
     RANGES = {"m_payload_kg": (40.0, 50.0), "f_tangent_hz": (6.0, 4.0), "k_maxwell_ratio": 0.5, "tau_s": 0.05,
@@ -133,6 +135,7 @@ class KelvinVoigtCushion(_Payload):
     Maxwell state w unused. Off: m_p = 0."""
 
     name = "kelvin_voigt_cushion"
+    place, shapes = 'cushion', ('frequency_dependent',)
     units = {"m_payload_kg": "kg", "f_cushion_hz": "Hz", "zeta": "-"}
     RANGES = {"m_payload_kg": (35.0, 50.0), "f_cushion_hz": (7.0, 4.5), "zeta": (0.25, 0.15)}
     OFF = {"m_payload_kg": 0.0}
@@ -175,6 +178,7 @@ class CantileverFrameMode(_Frame):
     f_frame: loaded first-mode frequency; tip mass 3 kg (scissor base). Off: f_frame = inf."""
 
     name = "cantilever_frame_mode"
+    place, shapes = 'frame', ('frequency_dependent',)
     state_scales = (1e-4, 0.01)
     units = {"f_frame_hz": "Hz", "m_beam_kg": "kg", "m_tip_kg": "kg", "zeta": "-"}
     RANGES = {"f_frame_hz": (30.0, 16.0), "m_beam_kg": (30.0, 40.0), "m_tip_kg": 3.0, "zeta": (0.05, 0.03)}
@@ -208,6 +212,7 @@ class TwoMassRiser(_Frame):
     Off: f_1 = inf (rigid)."""
 
     name = "two_mass_riser"
+    place, shapes = 'frame', ('frequency_dependent',)
     state_scales = (1e-4, 0.01, 1e-4, 0.01)
     units = {"m1_kg": "kg", "m2_kg": "kg", "f1_hz": "Hz", "f2_hz": "Hz", "zeta1": "-", "zeta2": "-"}
     RANGES = {"m1_kg": (8.0, 10.0), "m2_kg": (5.0, 7.0), "f1_hz": (40.0, 20.0), "f2_hz": (70.0, 35.0),
@@ -246,6 +251,7 @@ class PolytropicAirSpring(Form):
     0.1 h for safety). Off: h = inf."""
 
     name, family, expected = "polytropic_air_spring", "cubic_stiffness", "cubic_stiffness"
+    place, shapes = 'main_spring', ('asymmetric', 'hardening')
     # asymmetric_stiffness: the library's even spring term (added after this benchmark showed it lacked one)
     also_acceptable = ("end_stop", "asymmetric_damping", "asymmetric_stiffness")
     baselines = ("seat_linear",)
@@ -274,6 +280,7 @@ class VariablePitchCoil(Form):
     whose active coils bottom progressively). Piecewise-linear-like hardening, not cubic. Off: rho = 0."""
 
     name, family, expected = "variable_pitch_coil", "cubic_stiffness", "cubic_stiffness"
+    place, shapes = 'main_spring', ('hardening', 'knee')
     also_acceptable = ("end_stop",)
     baselines = ("seat_linear",)
     units = {"rate_increase": "-", "x_transition_m": "m"}

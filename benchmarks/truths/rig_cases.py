@@ -97,6 +97,11 @@ EXPECTED = {"friction": ("coulomb_friction", {"coulomb_friction", "stiction"}),
             # mainly quadratic (see above): the library's asymmetric_stiffness since issue 13; before, nothing
             "geometry": ("asymmetric_stiffness", {"asymmetric_stiffness", "unexplained"}),
             "cushion": ("payload_compliance", {"payload_compliance"})}
+# per term: where in the seat it acts and the shape classes its force shows (issue 31's scoring). The
+# linkage geometry makes the spring's rate vary with travel, mainly by a quadratic term (see above)
+PLACE_SHAPES = {"friction": ("pivots", ("stick_slip", "hysteretic")), "stops": ("main_spring", ("knee", "hardening")),
+                "geometry": ("main_spring", ("asymmetric", "hardening", "softening")),
+                "cushion": ("cushion", ("frequency_dependent", "hardening"))}
 # the seat pad: payload_compliance reads the pan, so the library has no model of it
 EXPECTED_PAD_CUSHION = (None, {"unexplained"})
 # on 001's seat the Coulomb force is in the baseline (F_0): what stays is the static excess
@@ -127,11 +132,13 @@ class RigCase:
     holdout: tuple
     conditions: dict = dataclass_field(default_factory=dict)   # record -> road, level, travel, contact
     rig_wall_s: float = 0.0        # wall-clock time of the rig simulations [s]
+    places: dict = dataclass_field(default_factory=dict)       # term -> (place, acceptable shape classes)
 
     def to_dict(self) -> dict:
         return {"name": self.name, "terms": list(self.terms), "strength": self.strength, "seed": self.seed,
                 "baseline": self.baseline, "expected": sorted(self.expected),
                 "acceptable": {k: sorted(v) for k, v in self.acceptable.items()}, "truth": self.truth,
+                "places": {k: [p, list(s)] for k, (p, s) in self.places.items()},
                 "train": [r.name for r in self.train], "holdout": [r.name for r in self.holdout],
                 "conditions": self.conditions, "rig_wall_s": self.rig_wall_s}
 
@@ -349,7 +356,8 @@ def make_rig_case(terms, *, strength: float = 0.5, seed: int, train=TRAIN, holdo
     tags = ([] if sensor == "frame" else [sensor]) + [f"{k}={v:g}" for k, v in (rig_params or {}).items()]
     case_name = name or f"rig[{'+'.join(terms) or 'none'}]@{strength:g}#{seed}" + "".join(f"/{t}" for t in tags)
     return RigCase(case_name, terms, float(strength), int(seed), baseline, frozenset(expected), acceptable,
-                   truth, tuple(records[:len(train)]), tuple(records[len(train):]), conditions, wall)
+                   truth, tuple(records[:len(train)]), tuple(records[len(train):]), conditions, wall,
+                   {t: PLACE_SHAPES[t] for t in terms})
 
 
 # ---------------------------------------------------------------------------- the benchmark run
