@@ -66,6 +66,22 @@ def test_end_stop_is_named_and_the_gap_shrinks(end_stop_report):
         assert abs(row["candidate_wrms_error_pct"]) <= abs(row["baseline_wrms_error_pct"]) + 0.5
 
 
+def test_the_verdict_is_read_by_place_and_shape(end_stop_report):
+    # a symmetric stop beyond a clearance on 001's spring: a knee of the main spring, the knee read
+    # within a few mm of the true clearance, the fitted curve in the JSON
+    case, rep = end_stop_report
+    v = rep.verdict
+    assert (v["place"], v["shape"]) == ("main_spring", "knee")
+    first = v["effects"][0]
+    assert (first["place"], first["shape"]) == ("main_spring", "knee")
+    knee = first["reading"]["numbers"]["knee_positive"]
+    assert abs(knee - case.truth_effect["gap_m"]) < 0.004
+    curve = first["reading"]["curves"][0]
+    assert curve["against"] == "deflection" and len(curve["x"]) == len(curve["force"]) > 50
+    assert "Read by shape: the main spring hardens" in v["summary"]
+    json.dumps(rep.to_dict())
+
+
 def test_report_json_has_the_issue_fields_and_plots(end_stop_report, tmp_path):
     _, rep = end_stop_report
     d = json.loads(rep.to_json())

@@ -25,6 +25,7 @@ from .noise import noise_floors
 from .options import DEFAULT_OPTIONS, DEFAULT_SEED, GAP_METRIC, DiagnosisOptions
 from .report import DiagnosisReport
 from .signals import band_table, gap, wrms
+from .readings import add_readings, reading_context, shape_sentences
 from .verdict import decide
 from .where import locate
 
@@ -192,6 +193,9 @@ def _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend
     swap_floor = (swapped.noise_floor(np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(10,))))
                   if ladder.rungs and swapped is not None else None)
     verdict = decide(results, ladder, base_gap, floor_gap, opt, swap_floor=swap_floor)
+    add_readings(verdict, ladder, base, reading_context(train, holdout, k, base_travel))
+    if verdict.get("place") and shape_sentences(verdict):
+        verdict["summary"] += f" Read by shape: {shape_sentences(verdict)}."
     verdict["travel_coverage"] = travel_coverage(train, holdout, fs, k, opt)
     if verdict["effect"] == "unexplained" and verdict["travel_coverage"]["sentence"]:   # a reason it may be
         verdict["summary"] += " " + verdict["travel_coverage"]["sentence"]
