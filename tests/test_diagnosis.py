@@ -102,7 +102,7 @@ def test_report_json_has_the_issue_fields_and_plots(end_stop_report, tmp_path):
     assert set(d["skipped"]) >= {"coulomb_friction"}
     paths = rep.plot(tmp_path)
     assert {p.name for p in paths} == {"diagnosis_psd.png", "diagnosis_regimes.png", "diagnosis_candidates.png",
-                                       "diagnosis_ladder.png"}
+                                       "diagnosis_ladder.png", "diagnosis_restoring_force.png"}
     assert all(p.stat().st_size > 5000 for p in paths)
     assert "end_stop" in rep.summary
 

@@ -732,7 +732,8 @@ def _diagnose_run(args, model, plots, proposal):
     return 0
 
 
-PLOTS = ("diagnosis_psd.png", "diagnosis_regimes.png", "diagnosis_candidates.png", "diagnosis_ladder.png")
+PLOTS = ("diagnosis_psd.png", "diagnosis_regimes.png", "diagnosis_candidates.png", "diagnosis_ladder.png",
+         "diagnosis_restoring_force.png")
 
 
 def _say_notes(folder) -> None:

@@ -17,7 +17,8 @@ SHRINK_FLOOR_PCT = -100.0          # worse candidates are drawn at -100 % with t
 
 def plot_report(report, out_dir) -> list:
     """diagnosis_psd.png, diagnosis_regimes.png, diagnosis_candidates.png and, when the verdict has a
-    ladder, diagnosis_ladder.png into ``out_dir``."""
+    ladder, diagnosis_ladder.png, and when a named place has a force curve and the records a measured
+    travel, diagnosis_restoring_force.png into ``out_dir``."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -30,7 +31,9 @@ def plot_report(report, out_dir) -> list:
     return [_save(plt, _psd_figure(plt, report, data), out / "diagnosis_psd.png"),
             _save(plt, _regime_figure(plt, report, data), out / "diagnosis_regimes.png"),
             _save(plt, _candidates_figure(plt, report), out / "diagnosis_candidates.png")] + (
-        [_save(plt, _ladder_figure(plt, report), out / "diagnosis_ladder.png")] if report.verdict.get("effects") else [])
+        [_save(plt, _ladder_figure(plt, report), out / "diagnosis_ladder.png")] if report.verdict.get("effects") else []) + (
+        [_save(plt, fig, out / "diagnosis_restoring_force.png")] if (fig := _restoring_force_figure(plt, report, data))
+        else [])
 
 
 def _ladder_figure(plt, report):
@@ -58,6 +61,73 @@ def _ladder_figure(plt, report):
     ax2.legend(fontsize=8)
     fig.tight_layout()
     return fig
+
+
+RESTORING_BINS = 31
+RESTORING_DOTS = 4000           # samples drawn as dots (evenly thinned): the binned line carries the reading
+
+
+def _place_force(place: str, against: str, baseline: dict, x, v):
+    """The baseline's own force [N] at ``place`` at the measured samples: the main spring at the travel,
+    the damper's settled force or the pivots' friction at the rate."""
+    from ...effects.shapes.library import seat_spring_force, steady_damper_force
+    if against == "deflection":
+        return seat_spring_force(baseline, x)
+    if place == "pivots":
+        return float(baseline.get("F_0", 0.0)) * np.clip(v / 1e-3, -1.0, 1.0)
+    return steady_damper_force(baseline, v)
+
+
+def _restoring_force_figure(plt, report, data):
+    """The restoring-force view at each named place with a force curve: the force measured there (the
+    baseline's force at the place plus the force residual, the equation error of the baseline at each
+    holdout sample) against deflection or velocity, binned, beside the baseline's curve and the
+    verdict's fitted curve. None when no named place has a curve or the records have no travel."""
+    force = data.get("force")
+    entries = [e for e in report.verdict.get("effects", []) if e.get("reading") and e["reading"]["curves"]
+               and e["reading"]["curves"][0]["against"] in ("deflection", "velocity")]
+    if force is None or not entries:
+        return None
+    baseline = {n: p["value"] for n, p in report.baseline["params"].items()}
+    fig, axes = plt.subplots(1, len(entries), figsize=(5.2 * len(entries), 4.3), squeeze=False)
+    for ax, e in zip(axes[0], entries):
+        curve = e["reading"]["curves"][0]
+        against = curve["against"]
+        xs = force["x"] if against == "deflection" else force["v"]
+        measured = _place_force(e["place"], against, baseline, force["x"], force["v"]) + force["r"]
+        scale, unit = (1e3, "mm") if against == "deflection" else (1.0, "m/s")
+        top = max(abs(curve["x"][0]), abs(curve["x"][-1]))
+        step = max(1, xs.size // RESTORING_DOTS)
+        ax.plot(scale * xs[::step], measured[::step], ".", color="0.75", ms=1.5, label="measured samples")
+        edges = np.linspace(-top, top, RESTORING_BINS + 1)
+        idx = np.digitize(xs, edges) - 1
+        centres, medians = [], []
+        for b in range(RESTORING_BINS):
+            sel = idx == b
+            if sel.sum() >= report.options.min_bin_samples:
+                centres.append(0.5 * (edges[b] + edges[b + 1]))
+                medians.append(float(np.median(measured[sel])))
+        ax.plot(scale * np.array(centres), medians, "k-o", ms=3, lw=1.2, label="measured (binned median)")
+        ax.plot(scale * np.array(curve["x"]), curve["baseline"], "--", color="tab:red", lw=1.2,
+                label=f"baseline {report.model}")
+        ax.plot(scale * np.array(curve["x"]), curve["force"], "-", color="tab:blue", lw=1.8,
+                label=f"fitted: {e['shape'].replace('_', ' ')} ({e['effect']})")
+        ax.set_xlim(-scale * top, scale * top)
+        lo, hi = np.percentile(measured, [0.5, 99.5])
+        ax.set_ylim(min(lo, min(curve["force"])) * 1.1, max(hi, max(curve["force"])) * 1.1)
+        ax.set_xlabel(f"{'travel' if against == 'deflection' else 'relative velocity'} [{unit}]")
+        ax.set_ylabel(f"force at the {e['place'].replace('_', ' ')} [N]")
+        ax.set_title(_wrap(e["reading"]["sentence"], 60), fontsize=8)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, loc="upper left")
+    fig.suptitle("restoring force at the named places", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def _wrap(text: str, width: int) -> str:
+    import textwrap
+    return "\n".join(textwrap.wrap(text, width))
 
 
 def _save(plt, fig, path):
