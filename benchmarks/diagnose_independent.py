@@ -290,7 +290,8 @@ def run_case(spec) -> dict:
     acceptable = {k: sorted(x) for k, x in case.acceptable.items()}
     res = {"group": spec["group"], "case": case.name, "seed": spec["seed"], "baseline": case.baseline,
            "expected": sorted(case.expected), "acceptable_names": acceptable, "verdict": v["effect"],
-           "ladder": [{k: e[k] for k in ("effect", "gap_after", "share_of_left_pct", "ambiguous_with", "confidence")}
+           "ladder": [{k: e.get(k) for k in ("effect", "gap_after", "share_of_left_pct", "ambiguous_with", "confidence",
+                                              "place", "shape", "ambiguous_places")}
                       for e in v["effects"]],
            "stop": v["stop"], "excess_shrink_pct": v["excess_shrink_pct"],
            "gap_over_noise": rep.baseline["gap_over_noise"], "baseline_gap": rep.baseline["holdout_gap"],
@@ -406,6 +407,9 @@ def publish(payload: dict, out) -> int:
     from render_independent import figure, render
     for r in payload["cases"]:
         r.update(score(r["expected"], r["acceptable_names"], r["verdict"], r["ladder"]))
+        if "places" in r["truth"]:         # runs before issue 31 carry no places
+            r.update(score_by_shape({k: tuple(v) for k, v in r["truth"]["places"].items()}, r["verdict"],
+                                    [dict(e, ambiguous_with=e.get("ambiguous_with") or []) for e in r["ladder"]]))
     payload["history"] = _history()
     payload["checks"] = checks(payload["cases"], payload["timing"])
     common.write_text(out / "diagnosis_independent.json", json.dumps(payload, indent=2, default=float))
