@@ -5,9 +5,23 @@ flexible shape fitted with regularisation and read back as a place and a shape c
 Modules (each defines ``EFFECT``, an ``tuner.effects.Effect`` with ``place`` and ``read_shape``, so it
 composes, simulates and fits like any library effect, in the one simulation core):
 ``reading`` the places, the shape classes, the curve classifier every shape reads with.
+``context`` what a reading needs to know of the records (the ranges they cover).
+``pivots`` (``pivots_shape``) friction and presliding: Maxwell-slip elements whose loop is fitted.
+``damper_mount`` (``damper_mount_shape``) parallel Maxwell branches: a frequency-dependent mount.
+``cushion`` (``cushion_shape``) a payload share on a spring of fitted shape (hinges per side).
+``SHAPE_EFFECTS``: name -> Effect of the shape modules (not among the diagnosis's default candidates).
 """
 from __future__ import annotations
 
+import importlib
+
 from .reading import PLACES, SHAPES, Curve, ShapeReading, classify_curve, curve_grid
 
-__all__ = ["Curve", "PLACES", "SHAPES", "ShapeReading", "classify_curve", "curve_grid"]
+SHAPE_MODULES = ("pivots", "damper_mount", "cushion")
+SHAPE_EFFECTS = {}
+for _m in SHAPE_MODULES:
+    _e = importlib.import_module(f"{__name__}.{_m}").EFFECT
+    SHAPE_EFFECTS[_e.name] = _e
+
+__all__ = ["Curve", "PLACES", "SHAPES", "SHAPE_EFFECTS", "SHAPE_MODULES", "ShapeReading", "classify_curve",
+           "curve_grid"]

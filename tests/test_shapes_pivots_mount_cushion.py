@@ -1,0 +1,225 @@
+"""The form-free shapes of the pivots, the damper's mount and the cushion (tuner.effects.shapes): each
+vanishes exactly at its off values, its element against closed form (a Maxwell-slip loop, a Maxwell
+branch's dynamic stiffness, the library forms it contains as special cases), and, fitted to blind
+records of a library effect whose class is known, it reads back that place and class with the number
+that class is about."""
+import math
+
+import numpy as np
+import pytest
+
+from tuner.datasets import field
+from tuner.effects import BASELINES, EFFECTS, NONE, get_baseline, get_effect
+from tuner.effects.baselines import NAMES, seat_defaults
+from tuner.effects.kernel import simulate_effect
+from tuner.effects.shapes import PLACES, SHAPE_EFFECTS, SHAPES
+from tuner.effects.shapes import cushion, damper_mount, pivots
+
+OUTPUTS = ("seat_acc", "travel", "rel_vel")
+SHAPE_NAMES = ("pivots_shape", "damper_mount_shape", "cushion_shape")
+
+
+@pytest.fixture(scope="module")
+def base_acc():
+    """6 s of gravel-road cab-floor acceleration (as tests/test_effects.py's)."""
+    return field.make_base_acc("gravel", 60.0, 6.0, 200.0, 3e-4, np.random.default_rng(11))
+
+
+def _baseline_row(baseline):
+    return seat_defaults() if baseline.name == "seat" else baseline.full(np.array([[p.initial for p in baseline.free]]))
+
+
+def test_shapes_are_registered_but_not_default_candidates():
+    assert tuple(SHAPE_EFFECTS) == SHAPE_NAMES
+    assert {e.place for e in SHAPE_EFFECTS.values()} == {"pivots", "damper_mount", "cushion"} <= set(PLACES)
+    assert not set(SHAPE_EFFECTS) & set(EFFECTS)            # the lead wires them in after measuring cost
+    for eff in SHAPE_EFFECTS.values():
+        assert eff.read_shape is not None and eff.module.startswith("tuner.effects.shapes.")
+        for p in eff.parameters:
+            assert p.unit and p.description and p.lower <= p.default <= p.upper, (eff.name, p.name)
+
+
+@pytest.mark.parametrize("name", SHAPE_NAMES)
+def test_off_values_reproduce_the_baseline_bit_for_bit(name, base_acc):
+    eff = SHAPE_EFFECTS[name]
+    for baseline in BASELINES.values():
+        full = _baseline_row(baseline)
+        ref = simulate_effect(NONE, full, None, base_acc, 200.0, outputs=OUTPUTS)
+        off = simulate_effect(eff, full, eff.off_values()[None, :], base_acc, 200.0, outputs=OUTPUTS)
+        assert not off.unstable[0]
+        for out in OUTPUTS:
+            assert np.array_equal(off[out], ref[out]), (name, baseline.name, out)
+
+
+@pytest.mark.parametrize("name", SHAPE_NAMES)
+def test_default_values_change_the_response(name, base_acc):
+    eff = SHAPE_EFFECTS[name]
+    full = seat_defaults()
+    ref = simulate_effect(NONE, full, None, base_acc, 200.0)
+    on = simulate_effect(eff, full, eff.default_values()[None, :], base_acc, 200.0)
+    assert not on.unstable[0]
+    rel = np.sqrt(np.mean((on["seat_acc"] - ref["seat_acc"]) ** 2) / np.mean(ref["seat_acc"] ** 2))
+    assert rel > 0.005
+
+
+# ------------------------------------------------------------------------------------------- pivots
+def test_one_maxwell_slip_element_follows_its_closed_form_loop():
+    """From rest dz/dx = 1 - (z/d)^2: F = f tanh(x/d); after a reversal at saturation the spring unloads
+    elastically (F = f (1 - s/d) over the first stroke d), then loads the other way, f tanh((s - d)/d)
+    below zero; a large stroke saturates at f."""
+    f, d, top = 30.0, 1e-3, 8e-3
+    x, force = pivots.loop_force(np.array([0.0, top, -top]), np.array([f]), np.array([d]), 4000)
+    up, down = slice(0, 4001), slice(4000, None)
+    np.testing.assert_allclose(force[up], f * np.tanh(x[up] / d), rtol=0, atol=1e-9 * f)
+    s = top - x[down]                                   # stroke since the reversal
+    f_top = f * math.tanh(top / d)
+    expected = np.where(s <= d * f_top / f, f_top - f * s / d, 0.0)
+    elastic = s <= d * f_top / f
+    np.testing.assert_allclose(force[down][elastic], expected[elastic], rtol=0, atol=1e-9 * f)
+    past = s[~elastic] - d * f_top / f
+    np.testing.assert_allclose(force[down][~elastic], -f * np.tanh(past / d), rtol=0, atol=1e-8 * f)
+    assert force[-1] == pytest.approx(-f, rel=1e-5)
+
+
+def test_elements_saturate_at_their_slip_forces_and_presliding_stiffness_is_their_sum():
+    values = {"f_slip_1_N": 8.0, "f_slip_2_N": 12.0, "f_slip_3_N": 5.0, "stroke_m": 0.4e-3,
+              "F_static_excess_N": 0.0, "v_stick_m_s": 0.01}
+    forces, strokes = pivots.element_arrays(values)
+    np.testing.assert_allclose(strokes, 0.4e-3 * np.array([1.0, 3.0, 9.0]))
+    big = 30 * strokes[-1]
+    _, f_big = pivots.loop_force(np.array([0.0, big]), forces, strokes, 20000)
+    assert f_big[-1] == pytest.approx(25.0, rel=1e-9)
+    small = 1e-3 * strokes[0]                   # tanh(s) = s (1 - s^2/3): 1e-6 off at a thousandth
+    x, f_small = pivots.loop_force(np.array([0.0, small]), forces, strokes, 100)
+    k = sum(f / d for f, d in zip(forces, strokes))
+    assert f_small[-1] / x[-1] == pytest.approx(k, rel=1e-5)
+
+
+def test_steady_sliding_friction_is_the_coulomb_levels_plus_the_static_excess():
+    values = {"f_slip_1_N": 8.0, "f_slip_2_N": 12.0, "f_slip_3_N": 5.0, "stroke_m": 0.4e-3,
+              "F_static_excess_N": 20.0, "v_stick_m_s": 0.01}
+    base = {"F_0": 10.0}
+    assert pivots.steady_friction(0.3, values, base) == pytest.approx(35.0, rel=1e-12)    # exp(-900): no excess
+    assert pivots.steady_friction(-0.01, values, base) == pytest.approx(-(35.0 + 20.0 / math.e), rel=1e-12)
+    assert pivots.steady_friction(0.0, values, base) == 0.0                                # the smoothed sgn
+
+
+def test_the_kernels_pivots_are_the_loop_of_their_own_element(base_acc):
+    """The force the kernel applies (seat acceleration against the baseline's, times m) equals the
+    elements' force along the simulated travel, integrated again here in deflection by loop_force:
+    the hook and the reading share ``slip_rate``."""
+    full = get_baseline("seat_linear").full(np.array([[20e3, 700.0]]))
+    values = {"f_slip_1_N": 10.0, "f_slip_2_N": 6.0, "f_slip_3_N": 4.0, "stroke_m": 0.8e-3,
+              "F_static_excess_N": 0.0, "v_stick_m_s": 0.01}
+    eff = SHAPE_EFFECTS["pivots_shape"]
+    r = simulate_effect(eff, full, eff.values(values)[None, :], base_acc, 200.0, outputs=OUTPUTS)
+    x, v, a = r["travel"][0], r["rel_vel"][0], r["seat_acc"][0]
+    m, k, c = 65.0, 20e3, 700.0
+    applied = -(a * m + k * x + c * v)                    # m a = -k x - c v - F
+    turning = np.flatnonzero(np.diff(np.sign(np.diff(x))) != 0) + 1
+    path = np.concatenate([[0.0], x[turning], [x[-1]]])
+    forces, strokes = pivots.element_arrays(values)
+    xs, fs = pivots.loop_force(path, forces, strokes, 200)
+    at_turns = fs[200::200]
+    np.testing.assert_allclose(at_turns[:-1], applied[turning], rtol=0, atol=0.03 * forces.sum())
+
+
+# -------------------------------------------------------------------------------------- damper mount
+def test_a_maxwell_branch_sine_sweep_matches_its_dynamic_stiffness():
+    """The branch's own rate law driven by x = A sin(w t) (RK4 in numpy, after 10 time constants):
+    the force's first harmonic over A is k (j w tau) / (1 + j w tau)."""
+    k, tau, amp = 40e3, 0.02, 1e-3
+    for f_hz in (0.5, 3.0, 8.0, 25.0):
+        w = 2 * math.pi * f_hz
+        periods = max(4, math.ceil(20 * tau * f_hz)) + 2
+        n = 2000 * periods
+        h = periods / f_hz / n
+        z, t = 0.0, 0.0
+        zs = np.empty(n)
+        rate = lambda t, z: damper_mount.maxwell_rate(amp * w * math.cos(w * t), z, 1.0 / tau)  # noqa: E731
+        for i in range(n):
+            k1 = rate(t, z)
+            k2 = rate(t + h / 2, z + h / 2 * k1)
+            k3 = rate(t + h / 2, z + h / 2 * k2)
+            k4 = rate(t + h, z + h * k3)
+            z += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            t += h
+            zs[i] = z
+        last = slice(n - 2000 * 2, n)                    # the last two periods
+        tt = (np.arange(n) + 1) * h
+        phase = np.exp(-1j * w * tt[last])
+        measured = 2 * np.mean(k * zs[last] * phase) / (amp * -1j)   # x = A sin = A Im e^{jwt}
+        expected = damper_mount.maxwell_stiffness(f_hz, [k], [tau])
+        assert abs(measured - expected) < 1e-4 * abs(expected), f_hz
+
+
+def test_one_branch_through_the_whole_damper_is_bushing_compliance(base_acc):
+    """On seat_linear, share 1 with one branch k = K_m, tau = C_s / K_m is bushing_compliance's spring
+    mount (two modules, one law)."""
+    full = get_baseline("seat_linear").full(np.array([[20e3, 700.0]]))
+    k_m, c_s = 40e3, 700.0
+    ref = simulate_effect(get_effect("bushing_compliance"), full, np.array([[k_m, 0.0, 0.0]]), base_acc, 200.0)
+    eff = SHAPE_EFFECTS["damper_mount_shape"]
+    values = eff.values(k_branch_1_N_per_m=0.0, k_branch_2_N_per_m=k_m, k_branch_3_N_per_m=0.0,
+                        f_corner_hz=k_m / (2 * math.pi * c_s), damper_share=1.0)
+    mine = simulate_effect(eff, full, values[None, :], base_acc, 200.0)
+    scale = np.max(np.abs(ref["seat_acc"]))
+    np.testing.assert_allclose(mine["seat_acc"], ref["seat_acc"], rtol=0, atol=1e-6 * scale)
+
+
+def test_mount_reading_of_a_known_mount():
+    """A C_s-through-K_m mount on seat_linear reads frequency_dependent with its corner K_m / (2 pi C_s)
+    (the loss angle's 45 degrees); no branches read linear."""
+    eff = SHAPE_EFFECTS["damper_mount_shape"]
+    k_m, c_s = 40e3, 700.0
+    corner = k_m / (2 * math.pi * c_s)
+    values = dict(zip(eff.names, eff.values(k_branch_2_N_per_m=k_m, k_branch_1_N_per_m=0.0,
+                                            k_branch_3_N_per_m=0.0, f_corner_hz=corner, damper_share=1.0)))
+    base = {"C_s": c_s, "K_b": 0.0}
+    r = eff.read_shape(values, base, {"band_hz": (0.5, 30.0)})
+    assert (r.place, r.shape) == ("damper_mount", "frequency_dependent")
+    assert r.numbers["corner_frequency_hz"] == pytest.approx(corner, rel=1e-3)
+    assert r.numbers["stiffness_high_N_per_m"] == pytest.approx(
+        abs(damper_mount.maxwell_stiffness(30.0, [k_m], [c_s / k_m])), rel=1e-9)
+    none = eff.read_shape(dict(values, k_branch_2_N_per_m=0.0, damper_share=0.0), base, {})
+    assert none.shape == "linear"
+
+
+# --------------------------------------------------------------------------------------------- cushion
+def test_cushion_spring_rates_at_rest_and_past_the_knots():
+    w, knot = 2 * math.pi * 6.0, 3e-3
+    assert cushion.spring(0.0, w, knot, 2.0, -0.5) == 0.0
+    rate = lambda u, rc, re: (cushion.spring(u + 1e-8, w, knot, rc, re)   # noqa: E731
+                              - cushion.spring(u - 1e-8, w, knot, rc, re)) / 2e-8
+    assert rate(-10 * knot, 2.0, -0.5) == pytest.approx(3.0 * w * w, rel=2e-3)     # (1 + r_c) w^2
+    assert rate(10 * knot, 2.0, -0.5) == pytest.approx(0.5 * w * w, rel=2e-3)      # (1 + r_e) w^2
+    assert rate(0.0, 2.0, -0.5) == pytest.approx(w * w, rel=0.05)                  # the hinges' rounding
+    u = np.linspace(-0.05, 0.05, 2001)
+    g = np.array([cushion.spring(x, w, knot, -0.8, -0.8) for x in u])
+    assert np.all(np.diff(g) > 0)                                                   # never turns back
+
+
+def test_a_linear_cushion_is_payload_compliance(base_acc):
+    full = seat_defaults()
+    ref = simulate_effect(get_effect("payload_compliance"), full, np.array([[0.6, 6.0, 0.25, 0.0]]), base_acc, 200.0)
+    eff = SHAPE_EFFECTS["cushion_shape"]
+    mine = simulate_effect(eff, full, eff.values(cushion_share=0.6, f_cushion_hz=6.0, zeta_cushion=0.25)[None, :],
+                           base_acc, 200.0)
+    scale = np.max(np.abs(ref["seat_acc"]))
+    np.testing.assert_allclose(mine["seat_acc"], ref["seat_acc"], rtol=0, atol=1e-9 * scale)
+
+
+def test_cushion_reading_of_known_springs():
+    eff = SHAPE_EFFECTS["cushion_shape"]
+    base = {"m": 65.0}
+    linear = dict(zip(eff.names, eff.values(cushion_share=0.5, f_cushion_hz=6.0)))
+    r = eff.read_shape(linear, base, {"seat_acc_max_m_s2": 10.0})
+    assert (r.place, r.shape) == ("cushion", "frequency_dependent")
+    assert r.numbers["f_rest_hz"] == pytest.approx(6.0, rel=1e-6)
+    assert r.numbers["compression_max_m"] == pytest.approx(10.0 / (2 * math.pi * 6.0) ** 2, rel=1e-6)
+    assert r.numbers["payload_mass_kg"] == pytest.approx(32.5)
+    hard = dict(linear, cushion_knot_m=1e-3, rate_change_compression=3.0)
+    r = eff.read_shape(hard, base, {"seat_acc_max_m_s2": 10.0})
+    assert r.shape == "hardening" and r.numbers["rate_ratio_compression"] == pytest.approx(4.0, rel=0.05)
+    soft = dict(linear, cushion_knot_m=1e-3, rate_change_compression=-0.6)
+    assert eff.read_shape(soft, base, {"seat_acc_max_m_s2": 10.0}).shape == "softening"

@@ -1,0 +1,146 @@
+"""Form-free cushion: a share of the mass rides on the pan through a spring of fitted shape and a damper.
+
+As ``tuner.effects.payload_compliance`` (read it first): a share phi of the mass m rides on the pan
+(the ``pan`` stage), u = payload minus pan [m], the pan's accelerometer reads
+a = (-F_susp/m + phi rel) / (1 - phi) with rel the cushion's force per unit payload mass. Here the
+spring is a shape: linear at rest (frequency f at rest), and past a knot d on each side its rate
+changes by a fitted share, through a smoothed hinge (``hinge``, a hyperbola of width HINGE_WIDTH d):
+
+    g(u) = w^2 [u + r_e (h(u - d) - h(-d)) - r_c (h(-u - d) - h(-d))],   rel = g(u) + 2 zeta w u'
+
+r_c > 0: a foam that stiffens as it is compressed (u < 0) towards densification, r_c < 0 one that
+softens; r_e the same on extension (lift-off). The h(-d) terms put the rest exactly at u = 0.
+g's rate is w^2 (1 + r h'(.)) with h' in (0, 1) and r >= -0.8: it never turns back (a spring that
+does would let the payload jump). Branch-free, no pow (sqrt only). The knot d is ONE fitted scale
+(log, 0.5-20 mm, shared by both sides; ``EffectProblem`` has no parameter held fixed); r_c, r_e and
+d are ``shape`` parameters: half of a scan keeps the linear cushion (r = 0). Off: phi = 0 (the
+payload states are driven but carry no force).
+
+Reading (``read_shape``): the cushion's force-deflection m phi g(u) over the deflections the records
+reach, taken as the quasi-static ones where the spring carries the payload's largest acceleration
+(``context["seat_acc_max_m_s2"]``; below the cushion's mode the payload moves with the pan, whose
+accelerometer that is). Class: ``hardening`` when the rate at the largest compression is RATE_CHANGE
+x the rate at rest or more (a stiffening foam), ``softening`` at 1 / RATE_CHANGE or less, else
+``frequency_dependent`` (a linear cushion mode: what it adds is a resonance).
+"""
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from ..base import Effect, EffectParameter
+from .reading import RATE_CHANGE, Curve, ShapeReading, mm
+
+NAME = "cushion_shape"
+HINGE_WIDTH = 0.15          # the hinge's rounding over the knot distance (its rate at rest: 0.6 % of r)
+MIN_RATE_CHANGE = -0.8      # the softest rate past a knot: 0.2 x the rate at rest (never turns back)
+
+PARAMETERS = (
+    EffectParameter("cushion_share", "-", 0.5, 0.02, 0.9, 0.0, "share of the mass m riding on the cushion"),
+    EffectParameter("f_cushion_hz", "Hz", 6.0, 1.5, 25.0, 6.0, "natural frequency of the payload on the cushion at rest",
+                    log=True),
+    EffectParameter("zeta_cushion", "-", 0.25, 0.02, 1.0, 0.25, "damping ratio of the cushion", log=True),
+    EffectParameter("cushion_knot_m", "m", 3e-3, 0.5e-3, 20e-3, 3e-3, "deflection from rest where the rates change",
+                    log=True, shape=True),
+    EffectParameter("rate_change_compression", "-", 0.0, MIN_RATE_CHANGE, 4.0, 0.0,
+                    "rate change past the knot in compression (share of the rate at rest; > 0 stiffens)", shape=True),
+    EffectParameter("rate_change_extension", "-", 0.0, MIN_RATE_CHANGE, 4.0, 0.0,
+                    "rate change past the knot in extension (share of the rate at rest)", shape=True),
+)
+
+
+@nb.njit(inline="always")
+def hinge(s, width):
+    """max(s, 0) smoothed over ``width``: 0.5 (s + sqrt(s^2 + width^2)), slope in (0, 1)."""
+    return 0.5 * (s + math.sqrt(s * s + width * width))
+
+
+@nb.njit(inline="always")
+def spring(u, w, knot, r_c, r_e):
+    """g(u): the cushion's spring force per unit payload mass [m/s^2] at deflection u [m]."""
+    width = HINGE_WIDTH * knot
+    rest = hinge(-knot, width)
+    return w * w * (u + r_e * (hinge(u - knot, width) - rest) - r_c * (hinge(-u - knot, width) - rest))
+
+
+@nb.njit(inline="always")
+def hook(acc, u, u_rate, phi, f_cushion, zeta, knot, r_c, r_e):
+    w = 2.0 * math.pi * f_cushion
+    rel = spring(u, w, knot, r_c, r_e) + 2.0 * zeta * w * u_rate
+    a = (acc + phi * rel) / (1.0 - phi)
+    return a, u_rate, -rel - a
+
+
+def fastest_rate(coef, eff, fscale):
+    """As ``payload_compliance``'s, on the stiffest rate the spring reaches, w^2 (1 + max(r_c, r_e, 0))."""
+    inv_m, k_s1, k_b, c_s, f_0 = coef[:, 0], coef[:, 1], coef[:, 3], coef[:, 4], coef[:, 7]
+    pan = 1.0 / np.maximum(1.0 - eff[:, 0], 1e-12)
+    w = 2 * np.pi * eff[:, 1]
+    stiffest = np.sqrt(1.0 + np.maximum(np.maximum(eff[:, 4], eff[:, 5]), 0.0))
+    mech = np.sqrt(np.abs(k_s1 + k_b) * inv_m * pan) + c_s * inv_m * pan
+    payload = w * stiffest * np.sqrt(pan) + 2 * eff[:, 2] * w * pan
+    friction = f_0 * inv_m * fscale * pan
+    return np.maximum.reduce([mech, payload, friction])
+
+
+def _spring_np(u, values: dict):
+    w = 2 * math.pi * values["f_cushion_hz"]
+    return np.array([spring(float(x), w, values["cushion_knot_m"], values["rate_change_compression"],
+                            values["rate_change_extension"]) for x in np.atleast_1d(u)])
+
+
+def deflection_carrying(acc_m_s2: float, law, side: float, top_m: float = 0.2) -> float:
+    """|u| [m] on ``side`` (-1 compression, +1 extension) where the monotone spring law ``law(u)`` (per
+    unit payload mass) carries ``acc_m_s2``, by bisection (up to ``top_m``)."""
+    lo, hi = 0.0, top_m
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        if abs(float(law(side * mid))) < acc_m_s2:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
+    """The fitted cushion as a place and a shape class with numbers.
+
+    ``context``: ``seat_acc_max_m_s2`` (the largest |seat acceleration| of the records [m/s^2]: the
+    payload's acceleration the cushion's spring carries at its largest deflection). Numbers (SI):
+    ``payload_share``, ``payload_mass_kg``, ``f_rest_hz`` (the frequency on the tangent at rest),
+    ``compression_max_m`` / ``extension_max_m`` (the deflections read), ``rate_ratio_compression`` /
+    ``rate_ratio_extension`` (the tangent rate there over the rate at rest), ``knot_m``."""
+    acc = float(context["seat_acc_max_m_s2"])
+    law = lambda u: _spring_np(u, values)[0]          # noqa: E731
+    u_c = deflection_carrying(acc, law, -1.0)
+    u_e = deflection_carrying(acc, law, 1.0)
+    eps = 1e-7
+    rate = lambda u: (law(u + eps) - law(u - eps)) / (2 * eps)   # noqa: E731
+    at_rest = rate(0.0)
+    r_c, r_e = rate(-u_c) / at_rest, rate(u_e) / at_rest
+    m_p = baseline.get("m", 65.0) * values["cushion_share"]
+    u = np.linspace(-u_c, u_e, 81)
+    force = m_p * _spring_np(u, values)
+    f_rest = math.sqrt(at_rest) / (2 * math.pi)
+    numbers = {"payload_share": float(values["cushion_share"]), "payload_mass_kg": m_p, "f_rest_hz": f_rest,
+               "compression_max_m": u_c, "extension_max_m": u_e, "rate_ratio_compression": r_c,
+               "rate_ratio_extension": r_e, "knot_m": float(values["cushion_knot_m"])}
+    head = f"{values['cushion_share']:.0%} of the mass ({m_p:.3g} kg) rides on a cushion of {f_rest:.3g} Hz at rest"
+    if r_c >= RATE_CHANGE:
+        shape, tail = "hardening", f"that stiffens {r_c:.2g}x by {mm(u_c)} of compression"
+    elif r_c <= 1.0 / RATE_CHANGE:
+        shape, tail = "softening", f"that softens to {r_c:.2g}x its rate by {mm(u_c)} of compression"
+    else:
+        shape, tail = "frequency_dependent", f"linear to {mm(u_c)} of compression (rate x{r_c:.2g}): a cushion mode"
+    curves = (Curve("deflection", "m", tuple(map(float, u)), tuple(map(float, force)),
+                    tuple(0.0 for _ in u)),)
+    return ShapeReading("cushion", shape, f"{head}, {tail}", curves, numbers)
+
+
+EFFECT = Effect(NAME, "form-free cushion: a payload share on a spring of fitted shape and a damper", PARAMETERS,
+                ("cushion_rel_m", "cushion_rel_vel_m_s"), "pan", hook, __name__, fastest_rate,
+                regime_hint="around and above the cushion frequency", place="cushion", read_shape=read_shape)
+
+__all__ = ["EFFECT", "deflection_carrying", "hinge", "read_shape", "spring"]

@@ -1,0 +1,220 @@
+"""Form-free pivots: friction and presliding as a hysteretic element whose loop shape is fitted.
+
+A few Maxwell-slip (Iwan) elements in parallel: element i is a spring in series with a Coulomb slider
+of slip force f_i, its state z_i the spring's deflection; it carries f_i z_i / d_i, d_i its slip
+stroke (the spring's stiffness k_i = f_i / d_i). While the spring holds, dz_i/dt = v; once its force
+reaches f_i the slider slips. The slip is smoothed so that RK4 and the accuracy contract can carry
+it, with a rate-independent law (the trick of the Dahl law in ``tuner.effects.hysteresis``, dz/dt =
+v - z|v|/d, whose saturation is gradual from the first millimetre on), here elastic until the
+spring nears its slip force and elastic on unloading:
+
+    w = z / d,     dz/dt = v - max(v w, 0) w          (``slip_rate``)
+
+Loading outward (v w > 0) dz/dt = v (1 - w^2): z = d tanh(stroke / d) from rest, the force saturating
+at f_i; unloading (v w < 0) dz/dt = v: the spring's stiffness k_i all the way back through zero.
+Branch-free (max, no pow), so a batch runs in SIMD lanes as ``end_stop``'s hook does. Small strokes
+see the presliding stiffness sum k_i, large ones a friction force sum f_i whatever the speed: the
+fitted slip forces ARE the loop's shape (Iwan 1966: a distribution of slip forces over strokes is
+any rate-independent hysteresis loop).
+
+The strokes are not fitted one by one: d_i = ``stroke_m`` x STROKE_SHARES (1, 3, 9), ``stroke_m``
+ONE fitted scale (log, 0.1-10 mm: from a friction step, which sits at the lower bound, to a rubber
+loop of several mm), the shares fixed here, never per case. (A fixed reference stroke taken from
+the records would need a parameter the fit holds fixed, which ``EffectProblem`` has not; the one
+scale is fitted instead.) Beside the loop, a Stribeck-like static excess: F_st exp(-(v/v_s)^2)
+sgn(v), the force at rest above the sliding level (``stiction``'s law, the sgn smoothed like 001's
+friction), which no rate-independent element can carry. Parameters: f_1, f_2, f_3, stroke_m, F_st,
+v_s (v_s a ``shape`` parameter: half of a scan keeps 10 mm/s). Off: f_i = 0 and F_st = 0 (the
+states are driven but carry no force), with the stroke at its upper bound, so that the driven states'
+rate estimate asks the baseline's own step and the off set runs the baseline's arithmetic bit for bit.
+
+Reading (``read_shape``): the place's total friction (the baseline's Coulomb F_0 plus this) against
+velocity in steady sliding, and the loop (force against deflection over a stroke of the records'
+largest travel, from the elements' own ``slip_rate``). Class: ``stick_slip`` when the force at rest
+exceeds the sliding level by STICK_EXCESS_SHARE (a breakaway) or when the loop swings half way within
+a stroke below STEP_STROKE_SHARE of the largest travel (or STEP_STROKE_FLOOR_M): a friction step at
+zero speed, a Coulomb law; ``hysteretic`` otherwise (a rate-independent loop with gradual presliding).
+"""
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from ..base import Effect, EffectParameter, saturation, stribeck_decay
+from .reading import Curve, ShapeReading, curve_grid, mm
+
+NAME = "pivots_shape"
+STROKE_SHARES = (1.0, 3.0, 9.0)     # the elements' slip strokes over stroke_m: a decade of loop shapes
+V_MAX_M_S = 0.5                     # relative speed assumed for the stability estimate (a seat's gravel
+                                    # records reach 0.45-0.52 m/s)
+STICK_EXCESS_SHARE = 0.3            # the force at rest above the sliding level by this share: a breakaway
+STEP_STROKE_SHARE = 0.01            # presliding over less than this share of the travel: a step, not a loop,
+STEP_STROKE_FLOOR_M = 0.3e-3        # nor over less than 3x the sharpest loop the shape can fit (stroke_m's
+                                    # lower bound: a Coulomb law's fit ends there)
+LOOP_STEPS = 400                    # RK4 steps a side of the reading's loop
+
+PARAMETERS = (
+    EffectParameter("f_slip_1_N", "N", 5.0, 0.0, 80.0, 0.0, "slip force of the stiffest element (stroke 1 x stroke_m)"),
+    EffectParameter("f_slip_2_N", "N", 5.0, 0.0, 80.0, 0.0, "slip force of the middle element (stroke 3 x stroke_m)"),
+    EffectParameter("f_slip_3_N", "N", 5.0, 0.0, 80.0, 0.0, "slip force of the softest element (stroke 9 x stroke_m)"),
+    EffectParameter("stroke_m", "m", 1e-3, 0.1e-3, 10e-3, 10e-3,
+                    "slip stroke of the stiffest element (the others 3x and 9x it)", log=True),
+    EffectParameter("F_static_excess_N", "N", 0.0, 0.0, 80.0, 0.0, "static friction above the sliding level"),
+    EffectParameter("v_stick_m_s", "m/s", 0.01, 0.001, 0.1, 0.01, "speed below which the static excess holds",
+                    log=True, shape=True),
+)
+
+
+@nb.njit(inline="always")
+def slip_rate_of(v, w):
+    """dz/dt [m/s] of one smoothed Maxwell-slip element at speed v [m/s] and w = z / d, its spring's
+    force over its slip force."""
+    return v - max(v * w, 0.0) * w
+
+
+@nb.njit(inline="always")
+def slip_rate(v, z, stroke):
+    """dz/dt of one smoothed Maxwell-slip element of slip stroke ``stroke`` [m] at speed v [m/s]."""
+    return slip_rate_of(v, z / stroke)
+
+
+INV_SHARES = tuple(1.0 / s for s in STROKE_SHARES)
+
+
+@nb.njit(inline="always")
+def hook(x, v, y, z1, z2, z3, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale,
+         f1, f2, f3, stroke, f_static, v_stick):
+    inv_d = 1.0 / stroke                   # one division: the hook runs at every RK4 stage
+    w1, w2, w3 = z1 * inv_d * INV_SHARES[0], z2 * inv_d * INV_SHARES[1], z3 * inv_d * INV_SHARES[2]
+    static = f_static * stribeck_decay(v, v_stick) * saturation(v * fscale)
+    return (f1 * w1 + f2 * w2 + f3 * w3 + static, slip_rate_of(v, w1), slip_rate_of(v, w2),
+            slip_rate_of(v, w3))
+
+
+def fastest_rate(coef, eff, fscale):
+    """The stiffest element's slip rate |d(dz/dt)/dz| <= 2 |v| / d_1 at V_MAX_M_S (w at most 1), the
+    seat mode on the presliding stiffness sum f_i / d_i, and the static excess's slope at rest."""
+    inv_m, k_s1, k_b, f_0 = coef[:, 0], coef[:, 1], coef[:, 3], coef[:, 7]
+    stroke = np.maximum(eff[:, 3], 1e-12)
+    presliding = sum(np.abs(eff[:, i]) / (stroke * s) for i, s in enumerate(STROKE_SHARES))
+    slip = 2.0 * V_MAX_M_S / (stroke * STROKE_SHARES[0])
+    mode = np.sqrt(np.abs(k_s1 + k_b + presliding) * inv_m)
+    static = (f_0 + np.abs(eff[:, 4])) * inv_m * fscale
+    return np.maximum.reduce([slip, mode, static])
+
+
+@nb.njit(cache=False)
+def loop_force(path_m, forces, strokes, steps_per_segment):
+    """The elements' total force [N] along a prescribed deflection path (the turning points
+    ``path_m``, from rest at path_m[0]), integrated in deflection (the law is rate independent:
+    dz/dx = slip_rate(1, z, d) moving up, slip_rate(-1, z, d) down) by RK4, ``steps_per_segment``
+    steps a segment. Returns (x, force) at every step."""
+    n_seg = path_m.size - 1
+    n = n_seg * steps_per_segment + 1
+    xs = np.empty(n)
+    out = np.empty(n)
+    z = np.zeros(forces.size)
+    xs[0] = path_m[0]
+    out[0] = 0.0
+    k = 1
+    for s in range(n_seg):
+        dx = (path_m[s + 1] - path_m[s]) / steps_per_segment
+        u = 1.0 if dx > 0 else -1.0
+        h = abs(dx)
+        for _ in range(steps_per_segment):
+            total = 0.0
+            for i in range(forces.size):
+                d = strokes[i]
+                a1 = slip_rate(u, z[i], d)
+                a2 = slip_rate(u, z[i] + 0.5 * h * a1, d)
+                a3 = slip_rate(u, z[i] + 0.5 * h * a2, d)
+                a4 = slip_rate(u, z[i] + h * a3, d)
+                z[i] += h * (a1 + 2.0 * a2 + 2.0 * a3 + a4) / 6.0
+                total += forces[i] * z[i] / d
+            xs[k] = xs[k - 1] + dx
+            out[k] = total
+            k += 1
+    return xs, out
+
+
+def element_arrays(values: dict) -> tuple[np.ndarray, np.ndarray]:
+    """(slip forces [N], slip strokes [m]) of the fitted elements."""
+    forces = np.array([values["f_slip_1_N"], values["f_slip_2_N"], values["f_slip_3_N"]], dtype=float)
+    strokes = values["stroke_m"] * np.asarray(STROKE_SHARES, dtype=float)
+    return forces, strokes
+
+
+def steady_friction(v, values: dict, baseline: dict) -> np.ndarray:
+    """The place's total friction [N] in steady sliding at speed v [m/s] (the elements saturated):
+    the baseline's Coulomb F_0, the elements' sum f_i, and the static excess, each times sgn v
+    smoothed as in the kernel (001's 1 mm/s)."""
+    from ...models.seat import FRICTION_WIDTH_M_S
+    v = np.asarray(v, dtype=float)
+    sgn = np.clip(v / FRICTION_WIDTH_M_S, -1.0, 1.0)
+    forces, _ = element_arrays(values)
+    excess = values["F_static_excess_N"] * np.exp(-(v / values["v_stick_m_s"]) ** 2)
+    return (baseline.get("F_0", 0.0) + forces.sum() + excess) * sgn
+
+
+def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
+    """The fitted pivots as a place and a shape class with numbers.
+
+    ``context``: ``travel_max_m`` (the largest |travel| the records cover [m]: the loop's stroke and
+    the scale a presliding stroke is judged against) and ``velocity_max_m_s`` (the largest |relative
+    velocity| [m/s]: the sliding curve's range); ``shapes.context.reading_context`` makes both from
+    records. The loop is read over the travel the records reach, not at its asymptote: an element
+    whose stroke is beyond the travel never slips there, it is a spring, and dissipates nothing.
+    Numbers (SI): ``loop_friction_N`` (the Coulomb force that would dissipate the elements' loop
+    energy over +-travel_max_m, area / (4 travel)), ``sliding_N`` (the baseline's F_0 plus it),
+    ``breakaway_N`` (plus the static excess: the force at rest), ``static_excess_N``,
+    ``stick_speed_m_s`` (where the excess has fallen to 1/e), ``presliding_stroke_m`` (the stroke
+    after a reversal over which the loop's force swings half way), ``presliding_stiffness_N_per_m``
+    (sum k_i), ``loop_area_J``, ``loop_saturation_N`` (sum f_i, the steady-sliding level)."""
+    from ...models.seat import FRICTION_WIDTH_M_S
+    travel = float(context["travel_max_m"])
+    speed = float(context["velocity_max_m_s"])
+    forces, strokes = element_arrays(values)
+    v = curve_grid(speed)
+    total = steady_friction(v, values, baseline)
+    base = baseline.get("F_0", 0.0) * np.clip(v / FRICTION_WIDTH_M_S, -1.0, 1.0)
+    # the loop: from rest to +travel, down to -travel, back up to +travel (the last two legs closed)
+    x, f = loop_force(np.array([0.0, travel, -travel, travel]), forces, strokes, LOOP_STEPS)
+    closed = slice(LOOP_STEPS, None)
+    area = float(abs(np.trapezoid(f[closed], x[closed])))
+    friction = area / (4.0 * travel)
+    up_x, up_f = x[2 * LOOP_STEPS:], f[2 * LOOP_STEPS:]          # the rising leg from -travel
+    half = 0.5 * (up_f[0] + up_f[-1])
+    stroke = float(np.interp(half, up_f, up_x) + travel) if up_f[-1] > up_f[0] else 0.0
+    excess = float(values["F_static_excess_N"])
+    sliding = baseline.get("F_0", 0.0) + friction
+    breakaway = sliding + excess
+    numbers = {"breakaway_N": breakaway, "sliding_N": sliding, "loop_friction_N": friction,
+               "static_excess_N": excess, "stick_speed_m_s": float(values["v_stick_m_s"]),
+               "presliding_stroke_m": stroke, "presliding_stiffness_N_per_m": float(np.sum(forces / strokes)),
+               "loop_area_J": area, "loop_saturation_N": float(forces.sum())}
+    breaks = excess > 0 and excess >= STICK_EXCESS_SHARE * sliding
+    step = stroke < max(STEP_STROKE_SHARE * travel, STEP_STROKE_FLOOR_M)
+    if breaks:
+        shape = "stick_slip"
+        sentence = (f"the pivots stick below {values['v_stick_m_s']:.2g} m/s with a breakaway of {breakaway:.3g} N "
+                    f"(sliding at {sliding:.3g} N)")
+    elif step:
+        shape = "stick_slip"
+        sentence = (f"the pivots slide at {sliding:.3g} N with a friction step at zero speed (presliding within "
+                    f"{mm(stroke)})")
+    else:
+        shape = "hysteretic"
+        sentence = (f"the pivots carry a rate-independent loop worth {friction:.3g} N of friction over the "
+                    f"travel, presliding over {mm(stroke)} after a reversal")
+    curves = (Curve("velocity", "m/s", tuple(map(float, v)), tuple(map(float, total)), tuple(map(float, base))),
+              Curve("stroke", "m", tuple(map(float, x[closed])), tuple(map(float, f[closed])),
+                    tuple(0.0 for _ in x[closed])))
+    return ShapeReading("pivots", shape, sentence, curves, numbers)
+
+
+EFFECT = Effect(NAME, "form-free pivot friction: Maxwell-slip elements whose loop is fitted, plus a static excess",
+                PARAMETERS, ("pivot_z1_m", "pivot_z2_m", "pivot_z3_m"), "force", hook, __name__, fastest_rate,
+                regime_hint="small amplitude, reversals and near-zero relative velocity", place="pivots",
+                read_shape=read_shape)
+
+__all__ = ["EFFECT", "STROKE_SHARES", "element_arrays", "loop_force", "read_shape", "slip_rate", "steady_friction"]
