@@ -82,17 +82,18 @@ def test_one_maxwell_slip_element_follows_its_closed_form_loop():
 
 
 def test_elements_saturate_at_their_slip_forces_and_presliding_stiffness_is_their_sum():
+    """A large stroke: the loop's force is every slip force, the rigid slider's included; a small one
+    from rest: the elastic elements' stiffnesses f_i / d_i add."""
     values = {"f_slip_1_N": 8.0, "f_slip_2_N": 12.0, "f_slip_3_N": 5.0, "stroke_m": 0.4e-3,
               "F_static_excess_N": 0.0, "v_stick_m_s": 0.01}
     forces, strokes = pivots.element_arrays(values)
-    np.testing.assert_allclose(strokes, 0.4e-3 * np.array([1.0, 3.0, 9.0]))
+    np.testing.assert_allclose(strokes, 0.4e-3 * np.array([1.0, 4.0]))
     big = 30 * strokes[-1]
-    _, f_big = pivots.loop_force(np.array([0.0, big]), forces, strokes, 20000)
+    _, f_big = pivots.loop_force(np.array([0.0, big]), forces, strokes, 20000, 8.0)
     assert f_big[-1] == pytest.approx(25.0, rel=1e-9)
     small = 1e-3 * strokes[0]                   # tanh(s) = s (1 - s^2/3): 1e-6 off at a thousandth
     x, f_small = pivots.loop_force(np.array([0.0, small]), forces, strokes, 100)
-    k = sum(f / d for f, d in zip(forces, strokes))
-    assert f_small[-1] / x[-1] == pytest.approx(k, rel=1e-5)
+    assert f_small[-1] / x[-1] == pytest.approx(12.0 / 0.4e-3 + 5.0 / 1.6e-3, rel=1e-5)
 
 
 def test_steady_sliding_friction_is_the_coulomb_levels_plus_the_static_excess():
@@ -105,28 +106,29 @@ def test_steady_sliding_friction_is_the_coulomb_levels_plus_the_static_excess():
 
 
 def test_the_kernels_pivots_are_the_loop_of_their_own_element(base_acc):
-    """The force the kernel applies (seat acceleration against the baseline's, times m) equals the
-    elements' force along the simulated travel, integrated again here in deflection by loop_force:
-    the hook and the reading share ``slip_rate``."""
+    """The force the kernel applies (seat acceleration against the baseline's, times m), less the
+    rigid slider's, equals the elastic elements' force along the simulated travel, integrated again
+    here in deflection by loop_force: the hook and the reading share ``slip_rate_of``."""
     full = get_baseline("seat_linear").full(np.array([[20e3, 700.0]]))
-    values = {"f_slip_1_N": 10.0, "f_slip_2_N": 6.0, "f_slip_3_N": 4.0, "stroke_m": 0.8e-3,
+    values = {"f_slip_1_N": 5.0, "f_slip_2_N": 10.0, "f_slip_3_N": 6.0, "stroke_m": 0.8e-3,
               "F_static_excess_N": 0.0, "v_stick_m_s": 0.01}
     eff = SHAPE_EFFECTS["pivots_shape"]
     r = simulate_effect(eff, full, eff.values(values)[None, :], base_acc, 200.0, outputs=OUTPUTS)
     x, v, a = r["travel"][0], r["rel_vel"][0], r["seat_acc"][0]
     m, k, c = 65.0, 20e3, 700.0
-    applied = -(a * m + k * x + c * v)                    # m a = -k x - c v - F
-    turning = np.flatnonzero(np.diff(np.sign(np.diff(x))) != 0) + 1
-    path = np.concatenate([[0.0], x[turning], [x[-1]]])
+    rigid = 5.0 * np.clip(v / 1e-3, -1.0, 1.0)              # the rigid slider, 001's smoothed sgn
+    applied = -(a * m + k * x + c * v) - rigid              # m a = -k x - c v - F
     forces, strokes = pivots.element_arrays(values)
-    xs, fs = pivots.loop_force(path, forces, strokes, 200)
-    at_turns = fs[200::200]
-    np.testing.assert_allclose(at_turns[:-1], applied[turning], rtol=0, atol=0.03 * forces.sum())
+    # the path through every sample: exact but where a reversal falls between two samples
+    _, loop = pivots.loop_force(np.concatenate([[0.0], x]), forces, strokes, 20)
+    err = np.abs(loop[20::20] - applied)
+    assert np.quantile(err, 0.9) < 1e-3 * forces.sum()
+    assert err.max() < 0.03 * forces.sum()
 
 
 # -------------------------------------------------------------------------------------- damper mount
 def test_a_maxwell_branch_sine_sweep_matches_its_dynamic_stiffness():
-    """The branch's own rate law driven by x = A sin(w t) (RK4 in numpy, after 10 time constants):
+    """The branch's own rate law driven by x = A sin(w t) (RK4 in numpy, after 20 time constants):
     the force's first harmonic over A is k (j w tau) / (1 + j w tau)."""
     k, tau, amp = 40e3, 0.02, 1e-3
     for f_hz in (0.5, 3.0, 8.0, 25.0):
@@ -187,16 +189,20 @@ def test_mount_reading_of_a_known_mount():
 
 # --------------------------------------------------------------------------------------------- cushion
 def test_cushion_spring_rates_at_rest_and_past_the_knots():
+    """g(0) = 0; far past the knots the rate is w^2 (1 + 2 p_c (|u| - d) / d) in compression (the
+    progressive hinge) and w^2 (1 + r_e) on extension; w^2 at rest but for the hinges' rounding; and
+    it never turns back, at the softest extension and the most progressive compression."""
     w, knot = 2 * math.pi * 6.0, 3e-3
     assert cushion.spring(0.0, w, knot, 2.0, -0.5) == 0.0
-    rate = lambda u, rc, re: (cushion.spring(u + 1e-8, w, knot, rc, re)   # noqa: E731
-                              - cushion.spring(u - 1e-8, w, knot, rc, re)) / 2e-8
-    assert rate(-10 * knot, 2.0, -0.5) == pytest.approx(3.0 * w * w, rel=2e-3)     # (1 + r_c) w^2
-    assert rate(10 * knot, 2.0, -0.5) == pytest.approx(0.5 * w * w, rel=2e-3)      # (1 + r_e) w^2
-    assert rate(0.0, 2.0, -0.5) == pytest.approx(w * w, rel=0.05)                  # the hinges' rounding
+    rate = lambda u, pc, re: (cushion.spring(u + 1e-8, w, knot, pc, re)   # noqa: E731
+                              - cushion.spring(u - 1e-8, w, knot, pc, re)) / 2e-8
+    assert rate(-10 * knot, 2.0, -0.5) == pytest.approx((1 + 2 * 2.0 * 9) * w * w, rel=2e-3)
+    assert rate(10 * knot, 2.0, -0.5) == pytest.approx(0.5 * w * w, rel=2e-3)
+    assert rate(0.0, 2.0, -0.5) == pytest.approx(w * w, rel=0.01)
     u = np.linspace(-0.05, 0.05, 2001)
-    g = np.array([cushion.spring(x, w, knot, -0.8, -0.8) for x in u])
-    assert np.all(np.diff(g) > 0)                                                   # never turns back
+    for pc in (0.0, 4.0):
+        g = np.array([cushion.spring(x, w, knot, pc, -0.8) for x in u])
+        assert np.all(np.diff(g) > 0)
 
 
 def test_a_linear_cushion_is_payload_compliance(base_acc):
@@ -218,8 +224,110 @@ def test_cushion_reading_of_known_springs():
     assert r.numbers["f_rest_hz"] == pytest.approx(6.0, rel=1e-6)
     assert r.numbers["compression_max_m"] == pytest.approx(10.0 / (2 * math.pi * 6.0) ** 2, rel=1e-6)
     assert r.numbers["payload_mass_kg"] == pytest.approx(32.5)
-    hard = dict(linear, cushion_knot_m=1e-3, rate_change_compression=3.0)
+    # past a 1 mm knot, u + (|u| - d)^2 / d carries A / w^2 at |u| = d (1 + t), t = (sqrt(4a - 3) - 1) / 2,
+    # a = A / (w^2 d): the rate there 1 + 2 t = sqrt(4a - 3) times the rate at rest
+    hard = dict(linear, cushion_knot_m=1e-3, progression_compression=1.0)
     r = eff.read_shape(hard, base, {"seat_acc_max_m_s2": 10.0})
-    assert r.shape == "hardening" and r.numbers["rate_ratio_compression"] == pytest.approx(4.0, rel=0.05)
-    soft = dict(linear, cushion_knot_m=1e-3, rate_change_compression=-0.6)
-    assert eff.read_shape(soft, base, {"seat_acc_max_m_s2": 10.0}).shape == "softening"
+    a = 10.0 / ((2 * math.pi * 6.0) ** 2 * 1e-3)
+    assert r.shape == "hardening" and r.numbers["rate_ratio_compression"] == pytest.approx(math.sqrt(4 * a - 3), rel=0.02)
+    lift = dict(linear, cushion_knot_m=1e-3, rate_change_extension=-0.6)
+    r = eff.read_shape(lift, base, {"seat_acc_max_m_s2": 10.0})
+    assert r.shape == "frequency_dependent" and r.numbers["rate_ratio_extension"] == pytest.approx(0.4, rel=0.02)
+
+
+# -------------------------------------------------------------------------------------------- recovery
+def _recover(effect, shape_name, *, baseline="seat", effect_values=None, seed=43, n_scan=16):
+    """Blind records (2 x 20 s at 200 Hz, the blind cases' train conditions) of ``effect``; the shape
+    fitted as the diagnosis fits a candidate (``candidates.fit_candidate``: the baseline's own fit,
+    a scan of the shape's parameters, half with its ``shape`` parameters at their defaults, then
+    polishes of everything from the best two), and read over the records' ranges."""
+    from tuner.datasets.blind import make_case
+    from tuner.effects.problem import EffectProblem, fit
+    from tuner.effects.shapes.context import reading_context
+
+    case = make_case(effect, 0.5, seed=seed, baseline=baseline, holdout=(), effect_values=effect_values)
+    base = get_baseline(baseline)
+    alone = EffectProblem(base, NONE, case.train)
+    base_fit = fit(alone, seed=seed, starts=[alone.x0], max_iterations=40, tol=1e-5)
+    shape = SHAPE_EFFECTS[shape_name]
+    problem = EffectProblem(base, shape, case.train)
+    nb = len(base_fit.x)
+    rng = np.random.default_rng(seed)
+    lo, hi = problem.lower[nb:], problem.upper[nb:]
+    scan = np.vstack([problem.x0[nb:], lo + rng.random((n_scan, shape.n_params)) * (hi - lo)])
+    mask = shape.shape_mask()
+    scan[1 + n_scan // 2:, mask] = problem.x0[nb:][mask]
+    X = np.hstack([np.repeat(base_fit.x[None, :], len(scan), axis=0), scan])
+    F = problem.evaluate(X).F
+    starts = [X[i] for i in np.argsort(F, kind="stable")[:2] if np.isfinite(F[i])]
+    best = fit(problem, seed=seed, starts=starts, max_iterations=40, tol=1e-5)
+    reading = shape.read_shape(best.effect, best.baseline, reading_context(case.train))
+    return case, base_fit, best, reading
+
+
+def _dahl_loop_friction(f_max, delta, travel):
+    """The Dahl law's (``hysteresis``) loop over +-travel as the Coulomb force that dissipates as much:
+    its area / (4 travel), the law dz/dx = (1 - z sgn dx) / delta integrated here in closed form
+    (z = 1 - 2 exp(-s / delta) after a reversal from saturation, s the stroke since)."""
+    s = 2 * travel
+    decay = 1 - math.exp(-s / delta)
+    # the rising leg's integral of F dx minus the falling leg's (its mirror): 2 F (s - 2 delta decay)
+    return 2 * f_max * (s - 2 * delta * decay) / (4 * travel)
+
+
+def test_stiction_reads_as_pivots_sticking_with_its_breakaway():
+    case, base_fit, best, r = _recover("stiction", "pivots_shape")
+    assert best.f < 0.1 * base_fit.f
+    assert (r.place, r.shape) == ("pivots", "stick_slip")
+    truth = case.truth_baseline["F_0"] + case.truth_effect["F_static_excess_N"]
+    assert r.numbers["breakaway_N"] == pytest.approx(truth, rel=0.1)
+    assert r.numbers["sliding_N"] == pytest.approx(case.truth_baseline["F_0"], rel=0.15)
+    assert r.numbers["stick_speed_m_s"] == pytest.approx(case.truth_effect["v_stribeck_m_s"], rel=0.3)
+
+
+def test_coulomb_friction_reads_as_a_friction_step():
+    case, base_fit, best, r = _recover("coulomb_friction", "pivots_shape", baseline="seat_linear")
+    assert best.f < 0.1 * base_fit.f
+    assert (r.place, r.shape) == ("pivots", "stick_slip")
+    assert r.numbers["sliding_N"] == pytest.approx(case.truth_effect["F_coulomb_N"], rel=0.1)
+
+
+def test_hysteresis_reads_as_a_hysteretic_loop_with_its_presliding():
+    """Dahl's loop swings half way within delta ln 2 of a reversal; its friction over the travel is
+    the closed form above (the baseline's Coulomb F_0 added: the place's total)."""
+    case, base_fit, best, r = _recover("hysteresis", "pivots_shape")
+    assert best.f < 0.1 * base_fit.f
+    assert (r.place, r.shape) == ("pivots", "hysteretic")
+    f_h, delta = case.truth_effect["F_hyst_N"], case.truth_effect["delta_hyst_m"]
+    travel = max(float(np.max(np.abs(rec.travel))) for rec in case.train)
+    assert r.numbers["presliding_stroke_m"] == pytest.approx(delta * math.log(2), rel=0.35)
+    expected = case.truth_baseline["F_0"] + _dahl_loop_friction(f_h, delta, travel)
+    assert r.numbers["sliding_N"] == pytest.approx(expected, rel=0.15)
+
+
+def test_bushing_compliance_reads_as_a_frequency_dependent_mount_with_its_corner():
+    """seat_linear + bushing_compliance: C_s through a spring mount K_m, corner K_m / (2 pi C_s)."""
+    case, base_fit, best, r = _recover("bushing_compliance", "damper_mount_shape", baseline="seat_linear")
+    assert best.f < 0.1 * base_fit.f
+    assert (r.place, r.shape) == ("damper_mount", "frequency_dependent")
+    corner = case.truth_effect["K_mount_N_per_m"] / (2 * math.pi * case.truth_baseline["C_s"])
+    assert r.numbers["corner_frequency_hz"] == pytest.approx(corner, rel=0.1)
+    high = abs(damper_mount.maxwell_stiffness(30.0, [case.truth_effect["K_mount_N_per_m"]],
+                                              [case.truth_baseline["C_s"] / case.truth_effect["K_mount_N_per_m"]]))
+    assert r.numbers["stiffness_high_N_per_m"] == pytest.approx(high, rel=0.1)
+
+
+def test_a_hardening_payload_reads_as_a_hardening_cushion():
+    """payload_compliance with a foam's hardening (h = 50 /m): the same reading rule on the truth's own
+    law w^2 u / (1 + h u) (the deflection where it carries the records' largest acceleration, its
+    rate there over the rate at rest, in closed form) gives the rate ratio the fit must read."""
+    values = {"payload_fraction": 0.6, "f_payload_hz": 6.0, "zeta_payload": 0.25, "hardening_per_m": 50.0}
+    case, base_fit, best, r = _recover("payload_compliance", "cushion_shape", effect_values=values)
+    assert best.f < 0.1 * base_fit.f
+    assert (r.place, r.shape) == ("cushion", "hardening")
+    w2, h = (2 * math.pi * 6.0) ** 2, 50.0
+    acc = max(float(np.max(np.abs(rec.seat_acc))) for rec in case.train)
+    u = acc / (w2 + h * acc)                    # w^2 u / (1 - h u) = acc, in compression
+    assert r.numbers["rate_ratio_compression"] == pytest.approx(1.0 / (1.0 - h * u) ** 2, rel=0.25)
+    assert r.numbers["payload_share"] == pytest.approx(0.6, abs=0.05)
+    assert r.numbers["f_rest_hz"] == pytest.approx(6.0, rel=0.05)

@@ -4,24 +4,28 @@ As ``tuner.effects.payload_compliance`` (read it first): a share phi of the mass
 (the ``pan`` stage), u = payload minus pan [m], the pan's accelerometer reads
 a = (-F_susp/m + phi rel) / (1 - phi) with rel the cushion's force per unit payload mass. Here the
 spring is a shape: linear at rest (frequency f at rest), and past a knot d on each side its rate
-changes by a fitted share, through a smoothed hinge (``hinge``, a hyperbola of width HINGE_WIDTH d):
+changes, through smoothed hinges (``hinge`` h, a hyperbola of width HINGE_WIDTH d):
 
-    g(u) = w^2 [u + r_e (h(u - d) - h(-d)) - r_c (h(-u - d) - h(-d))],   rel = g(u) + 2 zeta w u'
+    g(u) = w^2 [u + r_e (h(u - d) - h(-d)) - p_c (h(-u - d)^2 - h(-d)^2) / d],   rel = g(u) + 2 zeta w u'
 
-r_c > 0: a foam that stiffens as it is compressed (u < 0) towards densification, r_c < 0 one that
-softens; r_e the same on extension (lift-off). The h(-d) terms put the rest exactly at u = 0.
-g's rate is w^2 (1 + r h'(.)) with h' in (0, 1) and r >= -0.8: it never turns back (a spring that
-does would let the payload jump). Branch-free, no pow (sqrt only). The knot d is ONE fitted scale
-(log, 0.5-20 mm, shared by both sides; ``EffectProblem`` has no parameter held fixed); r_c, r_e and
-d are ``shape`` parameters: half of a scan keeps the linear cushion (r = 0). Off: phi = 0 (the
+In compression (u < 0) the hinge is progressive: the rate rises by 2 p_c per knot distance past the
+knot, as a foam's does towards densification (``payload_compliance``'s 1 / (1 + h u)^2; a hinge whose
+rate only stepped up by a share read 1.48x at the largest compression of a foam whose own law read
+1.85x there: a straight hinge cannot follow a rising rate). p_c >= 0: a cushion's foam does not
+soften in compression in this form (its plateau is left out). On extension (lift-off) the rate
+steps by a share r_e in [-0.8, 4]: it softens or stiffens. The h(-d) terms put the rest exactly at
+u = 0. g's rate is w^2 (1 + r_e h' + 2 p_c h h' / d) with h, h' >= 0: it never turns back (a spring
+that does would let the payload jump). Branch-free, no pow (sqrt only). The knot d is ONE fitted
+scale (log, 0.5-20 mm, shared by both sides; ``EffectProblem`` has no parameter held fixed); p_c,
+r_e and d are ``shape`` parameters: half of a scan keeps the linear cushion. Off: phi = 0 (the
 payload states are driven but carry no force).
 
 Reading (``read_shape``): the cushion's force-deflection m phi g(u) over the deflections the records
 reach, taken as the quasi-static ones where the spring carries the payload's largest acceleration
 (``context["seat_acc_max_m_s2"]``; below the cushion's mode the payload moves with the pan, whose
 accelerometer that is). Class: ``hardening`` when the rate at the largest compression is RATE_CHANGE
-x the rate at rest or more (a stiffening foam), ``softening`` at 1 / RATE_CHANGE or less, else
-``frequency_dependent`` (a linear cushion mode: what it adds is a resonance).
+x the rate at rest or more (a stiffening foam), else ``frequency_dependent`` (a linear cushion mode:
+what it adds is a resonance).
 """
 from __future__ import annotations
 
@@ -35,7 +39,8 @@ from .reading import RATE_CHANGE, Curve, ShapeReading, mm
 
 NAME = "cushion_shape"
 HINGE_WIDTH = 0.15          # the hinge's rounding over the knot distance (its rate at rest: 0.6 % of r)
-MIN_RATE_CHANGE = -0.8      # the softest rate past a knot: 0.2 x the rate at rest (never turns back)
+MIN_RATE_CHANGE = -0.8      # the softest rate past the extension knot: 0.2 x the rate at rest
+U_MAX_M = 0.03              # the largest cushion deflection the stability estimate assumes
 
 PARAMETERS = (
     EffectParameter("cushion_share", "-", 0.5, 0.02, 0.9, 0.0, "share of the mass m riding on the cushion"),
@@ -44,8 +49,9 @@ PARAMETERS = (
     EffectParameter("zeta_cushion", "-", 0.25, 0.02, 1.0, 0.25, "damping ratio of the cushion", log=True),
     EffectParameter("cushion_knot_m", "m", 3e-3, 0.5e-3, 20e-3, 3e-3, "deflection from rest where the rates change",
                     log=True, shape=True),
-    EffectParameter("rate_change_compression", "-", 0.0, MIN_RATE_CHANGE, 4.0, 0.0,
-                    "rate change past the knot in compression (share of the rate at rest; > 0 stiffens)", shape=True),
+    EffectParameter("progression_compression", "-", 0.0, 0.0, 4.0, 0.0,
+                    "half the rise of the rate, as a share of the rate at rest, per knot distance of compression "
+                    "past the knot (0: linear)", shape=True),
     EffectParameter("rate_change_extension", "-", 0.0, MIN_RATE_CHANGE, 4.0, 0.0,
                     "rate change past the knot in extension (share of the rate at rest)", shape=True),
 )
@@ -58,27 +64,32 @@ def hinge(s, width):
 
 
 @nb.njit(inline="always")
-def spring(u, w, knot, r_c, r_e):
+def spring(u, w, knot, p_c, r_e):
     """g(u): the cushion's spring force per unit payload mass [m/s^2] at deflection u [m]."""
     width = HINGE_WIDTH * knot
     rest = hinge(-knot, width)
-    return w * w * (u + r_e * (hinge(u - knot, width) - rest) - r_c * (hinge(-u - knot, width) - rest))
+    squeeze = hinge(-u - knot, width)
+    return w * w * (u + r_e * (hinge(u - knot, width) - rest) - p_c * (squeeze * squeeze - rest * rest) / knot)
 
 
 @nb.njit(inline="always")
-def hook(acc, u, u_rate, phi, f_cushion, zeta, knot, r_c, r_e):
+def hook(acc, u, u_rate, phi, f_cushion, zeta, knot, p_c, r_e):
     w = 2.0 * math.pi * f_cushion
-    rel = spring(u, w, knot, r_c, r_e) + 2.0 * zeta * w * u_rate
+    rel = spring(u, w, knot, p_c, r_e) + 2.0 * zeta * w * u_rate
     a = (acc + phi * rel) / (1.0 - phi)
     return a, u_rate, -rel - a
 
 
 def fastest_rate(coef, eff, fscale):
-    """As ``payload_compliance``'s, on the stiffest rate the spring reaches, w^2 (1 + max(r_c, r_e, 0))."""
+    """As ``payload_compliance``'s, on the stiffest rate the spring reaches within U_MAX_M of rest,
+    w^2 (1 + max(2 p_c (U_MAX_M - d) / d, r_e, 0)); a run that goes further is caught by the accuracy
+    check."""
     inv_m, k_s1, k_b, c_s, f_0 = coef[:, 0], coef[:, 1], coef[:, 3], coef[:, 4], coef[:, 7]
     pan = 1.0 / np.maximum(1.0 - eff[:, 0], 1e-12)
     w = 2 * np.pi * eff[:, 1]
-    stiffest = np.sqrt(1.0 + np.maximum(np.maximum(eff[:, 4], eff[:, 5]), 0.0))
+    knot = np.maximum(eff[:, 3], 1e-12)
+    squeezed = 2.0 * np.maximum(eff[:, 4], 0.0) * np.maximum(U_MAX_M - knot, 0.0) / knot
+    stiffest = np.sqrt(1.0 + np.maximum(np.maximum(squeezed, eff[:, 5]), 0.0))
     mech = np.sqrt(np.abs(k_s1 + k_b) * inv_m * pan) + c_s * inv_m * pan
     payload = w * stiffest * np.sqrt(pan) + 2 * eff[:, 2] * w * pan
     friction = f_0 * inv_m * fscale * pan
@@ -87,7 +98,7 @@ def fastest_rate(coef, eff, fscale):
 
 def _spring_np(u, values: dict):
     w = 2 * math.pi * values["f_cushion_hz"]
-    return np.array([spring(float(x), w, values["cushion_knot_m"], values["rate_change_compression"],
+    return np.array([spring(float(x), w, values["cushion_knot_m"], values["progression_compression"],
                             values["rate_change_extension"]) for x in np.atleast_1d(u)])
 
 
@@ -130,8 +141,6 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     head = f"{values['cushion_share']:.0%} of the mass ({m_p:.3g} kg) rides on a cushion of {f_rest:.3g} Hz at rest"
     if r_c >= RATE_CHANGE:
         shape, tail = "hardening", f"that stiffens {r_c:.2g}x by {mm(u_c)} of compression"
-    elif r_c <= 1.0 / RATE_CHANGE:
-        shape, tail = "softening", f"that softens to {r_c:.2g}x its rate by {mm(u_c)} of compression"
     else:
         shape, tail = "frequency_dependent", f"linear to {mm(u_c)} of compression (rate x{r_c:.2g}): a cushion mode"
     curves = (Curve("deflection", "m", tuple(map(float, u)), tuple(map(float, force)),

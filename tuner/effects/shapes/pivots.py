@@ -17,23 +17,31 @@ see the presliding stiffness sum k_i, large ones a friction force sum f_i whatev
 fitted slip forces ARE the loop's shape (Iwan 1966: a distribution of slip forces over strokes is
 any rate-independent hysteresis loop).
 
-The strokes are not fitted one by one: d_i = ``stroke_m`` x STROKE_SHARES (1, 3, 9), ``stroke_m``
-ONE fitted scale (log, 0.1-10 mm: from a friction step, which sits at the lower bound, to a rubber
-loop of several mm), the shares fixed here, never per case. (A fixed reference stroke taken from
-the records would need a parameter the fit holds fixed, which ``EffectProblem`` has not; the one
-scale is fitted instead.) Beside the loop, a Stribeck-like static excess: F_st exp(-(v/v_s)^2)
-sgn(v), the force at rest above the sliding level (``stiction``'s law, the sgn smoothed like 001's
-friction), which no rate-independent element can carry. Parameters: f_1, f_2, f_3, stroke_m, F_st,
-v_s (v_s a ``shape`` parameter: half of a scan keeps 10 mm/s). Off: f_i = 0 and F_st = 0 (the
-states are driven but carry no force), with the stroke at its upper bound, so that the driven states'
-rate estimate asks the baseline's own step and the off set runs the baseline's arithmetic bit for bit.
+The stiffest element is rigid (stroke 0): a Coulomb slider f_1 sgn(v), the sgn smoothed as 001's
+friction (1 mm/s), Iwan's limit of a vanishing stroke. Why: a friction step is sharper than any
+elastic element RK4 can carry at a seat's step; a Coulomb truth (seat_linear + coulomb_friction, 19 N)
+fitted by three elastic elements at 0.1 mm strokes left 0.039 of gap at the truth's baseline (its
+smoothed law: 1e-4 or less), and the fit then hid the friction in the static excess. The elastic
+elements' strokes are not fitted one by one: d_i = ``stroke_m`` x STROKE_SHARES (1, 4), ``stroke_m``
+ONE fitted scale (log, 0.2-10 mm: from a sharp presliding to a rubber loop of several mm; its
+lower bound keeps the element's rate 2 |v| / d within 3x the seat's step), the shares fixed here,
+never per case. (A fixed reference stroke taken from the records would need a parameter the fit
+holds fixed, which ``EffectProblem`` has not; the one scale is fitted instead.) Beside the loop, a
+Stribeck-like static excess: F_st exp(-(v/v_s)^2) sgn(v), the force at rest above the sliding level
+(``stiction``'s law), which no rate-independent element can carry. Parameters: f_1 (rigid), f_2, f_3,
+stroke_m, F_st, v_s (v_s a ``shape`` parameter: half of a scan keeps 10 mm/s). On 001's seat f_1 and
+the baseline's F_0 are one Coulomb level (only their sum reaches the data; the reading adds them).
+Off: f_i = 0 and F_st = 0 (the states are driven but carry no force), with the stroke at its upper
+bound, so that the driven states' rate estimate asks the baseline's own step and the off set runs
+the baseline's arithmetic bit for bit.
 
 Reading (``read_shape``): the place's total friction (the baseline's Coulomb F_0 plus this) against
 velocity in steady sliding, and the loop (force against deflection over a stroke of the records'
 largest travel, from the elements' own ``slip_rate``). Class: ``stick_slip`` when the force at rest
-exceeds the sliding level by STICK_EXCESS_SHARE (a breakaway) or when the loop swings half way within
-a stroke below STEP_STROKE_SHARE of the largest travel (or STEP_STROKE_FLOOR_M): a friction step at
-zero speed, a Coulomb law; ``hysteretic`` otherwise (a rate-independent loop with gradual presliding).
+exceeds the sliding level by STICK_EXCESS_SHARE (a breakaway); ``hysteretic`` when the elastic
+elements' loop dissipates more than the rigid slider adds and swings half way over a stroke of
+STEP_STROKE_SHARE of the largest travel or more (and STEP_STROKE_FLOOR_M: a rate-independent loop
+with gradual presliding); else ``stick_slip`` (a friction step at zero speed, a Coulomb law).
 """
 from __future__ import annotations
 
@@ -44,24 +52,28 @@ from ..base import Effect, EffectParameter, saturation, stribeck_decay
 from .reading import Curve, ShapeReading, curve_grid, mm
 
 NAME = "pivots_shape"
-STROKE_SHARES = (1.0, 3.0, 9.0)     # the elements' slip strokes over stroke_m: a decade of loop shapes
+STROKE_SHARES = (1.0, 4.0)          # the elastic elements' slip strokes over stroke_m
 V_MAX_M_S = 0.5                     # relative speed assumed for the stability estimate (a seat's gravel
                                     # records reach 0.45-0.52 m/s)
 STICK_EXCESS_SHARE = 0.3            # the force at rest above the sliding level by this share: a breakaway
 STEP_STROKE_SHARE = 0.01            # presliding over less than this share of the travel: a step, not a loop,
 STEP_STROKE_FLOOR_M = 0.3e-3        # nor over less than 3x the sharpest loop the shape can fit (stroke_m's
                                     # lower bound: a Coulomb law's fit ends there)
+V_STICK_MAX_M_S = 0.03              # a static excess that held to 0.1 m/s (stiction's bound) would be a
+                                    # sliding level over most of a seat's speeds: a Coulomb friction's fit
+                                    # took it there (18 N "stuck" below 0.1 m/s, 0.3 N sliding), and that
+                                    # level is the elements' to carry
 LOOP_STEPS = 400                    # RK4 steps a side of the reading's loop
 
 PARAMETERS = (
-    EffectParameter("f_slip_1_N", "N", 5.0, 0.0, 80.0, 0.0, "slip force of the stiffest element (stroke 1 x stroke_m)"),
-    EffectParameter("f_slip_2_N", "N", 5.0, 0.0, 80.0, 0.0, "slip force of the middle element (stroke 3 x stroke_m)"),
-    EffectParameter("f_slip_3_N", "N", 5.0, 0.0, 80.0, 0.0, "slip force of the softest element (stroke 9 x stroke_m)"),
-    EffectParameter("stroke_m", "m", 1e-3, 0.1e-3, 10e-3, 10e-3,
-                    "slip stroke of the stiffest element (the others 3x and 9x it)", log=True),
+    EffectParameter("f_slip_1_N", "N", 5.0, 0.0, 80.0, 0.0, "slip force of the rigid element (a Coulomb slider)"),
+    EffectParameter("f_slip_2_N", "N", 5.0, 0.0, 80.0, 0.0, "slip force of the stiffer elastic element (stroke 1 x stroke_m)"),
+    EffectParameter("f_slip_3_N", "N", 5.0, 0.0, 80.0, 0.0, "slip force of the softer elastic element (stroke 4 x stroke_m)"),
+    EffectParameter("stroke_m", "m", 1e-3, 0.2e-3, 10e-3, 10e-3,
+                    "slip stroke of the stiffer elastic element (the softer one's 4x it)", log=True),
     EffectParameter("F_static_excess_N", "N", 0.0, 0.0, 80.0, 0.0, "static friction above the sliding level"),
-    EffectParameter("v_stick_m_s", "m/s", 0.01, 0.001, 0.1, 0.01, "speed below which the static excess holds",
-                    log=True, shape=True),
+    EffectParameter("v_stick_m_s", "m/s", 0.01, 0.001, V_STICK_MAX_M_S, 0.01,
+                    "speed below which the static excess holds", log=True, shape=True),
 )
 
 
@@ -82,33 +94,34 @@ INV_SHARES = tuple(1.0 / s for s in STROKE_SHARES)
 
 
 @nb.njit(inline="always")
-def hook(x, v, y, z1, z2, z3, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale,
+def hook(x, v, y, z2, z3, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale,
          f1, f2, f3, stroke, f_static, v_stick):
     inv_d = 1.0 / stroke                   # one division: the hook runs at every RK4 stage
-    w1, w2, w3 = z1 * inv_d * INV_SHARES[0], z2 * inv_d * INV_SHARES[1], z3 * inv_d * INV_SHARES[2]
-    static = f_static * stribeck_decay(v, v_stick) * saturation(v * fscale)
-    return (f1 * w1 + f2 * w2 + f3 * w3 + static, slip_rate_of(v, w1), slip_rate_of(v, w2),
-            slip_rate_of(v, w3))
+    w2, w3 = z2 * inv_d * INV_SHARES[0], z3 * inv_d * INV_SHARES[1]
+    sliding = (f1 + f_static * stribeck_decay(v, v_stick)) * saturation(v * fscale)
+    return f2 * w2 + f3 * w3 + sliding, slip_rate_of(v, w2), slip_rate_of(v, w3)
 
 
 def fastest_rate(coef, eff, fscale):
-    """The stiffest element's slip rate |d(dz/dt)/dz| <= 2 |v| / d_1 at V_MAX_M_S (w at most 1), the
-    seat mode on the presliding stiffness sum f_i / d_i, and the static excess's slope at rest."""
+    """The stiffer elastic element's slip rate |d(dz/dt)/dz| <= 2 |v| / d at V_MAX_M_S (w at most 1),
+    the seat mode on the presliding stiffness sum f_i / d_i, and the slope at rest of the smoothed
+    sgn under every Coulomb level (F_0, the rigid slider, the static excess), as 001's friction."""
     inv_m, k_s1, k_b, f_0 = coef[:, 0], coef[:, 1], coef[:, 3], coef[:, 7]
     stroke = np.maximum(eff[:, 3], 1e-12)
-    presliding = sum(np.abs(eff[:, i]) / (stroke * s) for i, s in enumerate(STROKE_SHARES))
+    presliding = sum(np.abs(eff[:, 1 + i]) / (stroke * s) for i, s in enumerate(STROKE_SHARES))
     slip = 2.0 * V_MAX_M_S / (stroke * STROKE_SHARES[0])
     mode = np.sqrt(np.abs(k_s1 + k_b + presliding) * inv_m)
-    static = (f_0 + np.abs(eff[:, 4])) * inv_m * fscale
-    return np.maximum.reduce([slip, mode, static])
+    coulomb = (f_0 + np.abs(eff[:, 0]) + np.abs(eff[:, 4])) * inv_m * fscale
+    return np.maximum.reduce([slip, mode, coulomb])
 
 
 @nb.njit(cache=False)
-def loop_force(path_m, forces, strokes, steps_per_segment):
+def loop_force(path_m, forces, strokes, steps_per_segment, rigid_N=0.0):
     """The elements' total force [N] along a prescribed deflection path (the turning points
-    ``path_m``, from rest at path_m[0]), integrated in deflection (the law is rate independent:
-    dz/dx = slip_rate(1, z, d) moving up, slip_rate(-1, z, d) down) by RK4, ``steps_per_segment``
-    steps a segment. Returns (x, force) at every step."""
+    ``path_m``, from rest at path_m[0]): elastic elements of slip forces ``forces`` and strokes
+    ``strokes`` integrated in deflection (the law is rate independent: dz/dx = slip_rate(1, z, d)
+    moving up, slip_rate(-1, z, d) down) by RK4, ``steps_per_segment`` steps a segment, plus a rigid
+    slider's ``rigid_N`` against the direction of each leg. Returns (x, force) at every step."""
     n_seg = path_m.size - 1
     n = n_seg * steps_per_segment + 1
     xs = np.empty(n)
@@ -132,28 +145,29 @@ def loop_force(path_m, forces, strokes, steps_per_segment):
                 z[i] += h * (a1 + 2.0 * a2 + 2.0 * a3 + a4) / 6.0
                 total += forces[i] * z[i] / d
             xs[k] = xs[k - 1] + dx
-            out[k] = total
+            out[k] = total + rigid_N * u
             k += 1
     return xs, out
 
 
 def element_arrays(values: dict) -> tuple[np.ndarray, np.ndarray]:
-    """(slip forces [N], slip strokes [m]) of the fitted elements."""
-    forces = np.array([values["f_slip_1_N"], values["f_slip_2_N"], values["f_slip_3_N"]], dtype=float)
+    """(slip forces [N], slip strokes [m]) of the fitted elastic elements (the rigid one is
+    ``values["f_slip_1_N"]``)."""
+    forces = np.array([values["f_slip_2_N"], values["f_slip_3_N"]], dtype=float)
     strokes = values["stroke_m"] * np.asarray(STROKE_SHARES, dtype=float)
     return forces, strokes
 
 
 def steady_friction(v, values: dict, baseline: dict) -> np.ndarray:
     """The place's total friction [N] in steady sliding at speed v [m/s] (the elements saturated):
-    the baseline's Coulomb F_0, the elements' sum f_i, and the static excess, each times sgn v
+    the baseline's Coulomb F_0, every element's slip force sum f_i, and the static excess, each times sgn v
     smoothed as in the kernel (001's 1 mm/s)."""
     from ...models.seat import FRICTION_WIDTH_M_S
     v = np.asarray(v, dtype=float)
     sgn = np.clip(v / FRICTION_WIDTH_M_S, -1.0, 1.0)
     forces, _ = element_arrays(values)
     excess = values["F_static_excess_N"] * np.exp(-(v / values["v_stick_m_s"]) ** 2)
-    return (baseline.get("F_0", 0.0) + forces.sum() + excess) * sgn
+    return (baseline.get("F_0", 0.0) + values["f_slip_1_N"] + forces.sum() + excess) * sgn
 
 
 def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
@@ -164,56 +178,64 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     velocity| [m/s]: the sliding curve's range); ``shapes.context.reading_context`` makes both from
     records. The loop is read over the travel the records reach, not at its asymptote: an element
     whose stroke is beyond the travel never slips there, it is a spring, and dissipates nothing.
-    Numbers (SI): ``loop_friction_N`` (the Coulomb force that would dissipate the elements' loop
-    energy over +-travel_max_m, area / (4 travel)), ``sliding_N`` (the baseline's F_0 plus it),
-    ``breakaway_N`` (plus the static excess: the force at rest), ``static_excess_N``,
-    ``stick_speed_m_s`` (where the excess has fallen to 1/e), ``presliding_stroke_m`` (the stroke
-    after a reversal over which the loop's force swings half way), ``presliding_stiffness_N_per_m``
-    (sum k_i), ``loop_area_J``, ``loop_saturation_N`` (sum f_i, the steady-sliding level)."""
+    The Coulomb level is the baseline's F_0 and the rigid slider together (on 001's seat only their
+    sum reaches the data, so the class is judged on what the elastic elements add beside it).
+    Numbers (SI): ``coulomb_N`` (F_0 + f_1), ``loop_friction_N`` (the elastic elements' loop energy
+    over +-travel_max_m as the Coulomb force that dissipates as much, area / (4 travel)),
+    ``sliding_N`` (the two), ``breakaway_N`` (plus the static excess: the force at rest),
+    ``static_excess_N``, ``stick_speed_m_s`` (where the excess has fallen to 1/e),
+    ``presliding_stroke_m`` (the stroke after a reversal over which the elastic loop swings half way),
+    ``presliding_stiffness_N_per_m`` (sum k_i of the elastic elements), ``loop_area_J`` (theirs), and
+    ``loop_saturation_N`` (every slip force, F_0 and the rigid slider's included: the steady-sliding
+    level of the velocity curve)."""
     from ...models.seat import FRICTION_WIDTH_M_S
     travel = float(context["travel_max_m"])
     speed = float(context["velocity_max_m_s"])
     forces, strokes = element_arrays(values)
+    f_0 = float(baseline.get("F_0", 0.0))
+    coulomb = f_0 + float(values["f_slip_1_N"])
     v = curve_grid(speed)
     total = steady_friction(v, values, baseline)
-    base = baseline.get("F_0", 0.0) * np.clip(v / FRICTION_WIDTH_M_S, -1.0, 1.0)
-    # the loop: from rest to +travel, down to -travel, back up to +travel (the last two legs closed)
-    x, f = loop_force(np.array([0.0, travel, -travel, travel]), forces, strokes, LOOP_STEPS)
+    base = f_0 * np.clip(v / FRICTION_WIDTH_M_S, -1.0, 1.0)
+    # the elastic loop: from rest to +travel, down to -travel, back up to +travel (the last two legs closed)
+    path = np.array([0.0, travel, -travel, travel])
+    x, f = loop_force(path, forces, strokes, LOOP_STEPS)
     closed = slice(LOOP_STEPS, None)
     area = float(abs(np.trapezoid(f[closed], x[closed])))
     friction = area / (4.0 * travel)
     up_x, up_f = x[2 * LOOP_STEPS:], f[2 * LOOP_STEPS:]          # the rising leg from -travel
     half = 0.5 * (up_f[0] + up_f[-1])
     stroke = float(np.interp(half, up_f, up_x) + travel) if up_f[-1] > up_f[0] else 0.0
+    _, whole = loop_force(path, forces, strokes, LOOP_STEPS, coulomb)
+    _, base_loop = loop_force(path, forces * 0.0, strokes, LOOP_STEPS, f_0)
     excess = float(values["F_static_excess_N"])
-    sliding = baseline.get("F_0", 0.0) + friction
+    sliding = coulomb + friction
     breakaway = sliding + excess
-    numbers = {"breakaway_N": breakaway, "sliding_N": sliding, "loop_friction_N": friction,
+    numbers = {"breakaway_N": breakaway, "sliding_N": sliding, "coulomb_N": coulomb, "loop_friction_N": friction,
                "static_excess_N": excess, "stick_speed_m_s": float(values["v_stick_m_s"]),
                "presliding_stroke_m": stroke, "presliding_stiffness_N_per_m": float(np.sum(forces / strokes)),
-               "loop_area_J": area, "loop_saturation_N": float(forces.sum())}
+               "loop_area_J": area, "loop_saturation_N": float(forces.sum()) + coulomb}
     breaks = excess > 0 and excess >= STICK_EXCESS_SHARE * sliding
-    step = stroke < max(STEP_STROKE_SHARE * travel, STEP_STROKE_FLOOR_M)
+    loop = friction > values["f_slip_1_N"] and stroke >= max(STEP_STROKE_SHARE * travel, STEP_STROKE_FLOOR_M)
     if breaks:
         shape = "stick_slip"
         sentence = (f"the pivots stick below {values['v_stick_m_s']:.2g} m/s with a breakaway of {breakaway:.3g} N "
                     f"(sliding at {sliding:.3g} N)")
-    elif step:
-        shape = "stick_slip"
-        sentence = (f"the pivots slide at {sliding:.3g} N with a friction step at zero speed (presliding within "
-                    f"{mm(stroke)})")
-    else:
+    elif loop:
         shape = "hysteretic"
         sentence = (f"the pivots carry a rate-independent loop worth {friction:.3g} N of friction over the "
-                    f"travel, presliding over {mm(stroke)} after a reversal")
+                    f"travel, presliding over {mm(stroke)} after a reversal, beside {coulomb:.3g} N of Coulomb friction")
+    else:
+        shape = "stick_slip"
+        sentence = f"the pivots slide at {sliding:.3g} N with a friction step at zero speed"
     curves = (Curve("velocity", "m/s", tuple(map(float, v)), tuple(map(float, total)), tuple(map(float, base))),
-              Curve("stroke", "m", tuple(map(float, x[closed])), tuple(map(float, f[closed])),
-                    tuple(0.0 for _ in x[closed])))
+              Curve("stroke", "m", tuple(map(float, x[closed])), tuple(map(float, whole[closed])),
+                    tuple(map(float, base_loop[closed]))))
     return ShapeReading("pivots", shape, sentence, curves, numbers)
 
 
 EFFECT = Effect(NAME, "form-free pivot friction: Maxwell-slip elements whose loop is fitted, plus a static excess",
-                PARAMETERS, ("pivot_z1_m", "pivot_z2_m", "pivot_z3_m"), "force", hook, __name__, fastest_rate,
+                PARAMETERS, ("pivot_z2_m", "pivot_z3_m"), "force", hook, __name__, fastest_rate,
                 regime_hint="small amplitude, reversals and near-zero relative velocity", place="pivots",
                 read_shape=read_shape)
 
