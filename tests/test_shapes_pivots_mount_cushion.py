@@ -12,7 +12,7 @@ from tuner.datasets import field
 from tuner.effects import BASELINES, EFFECTS, NONE, get_baseline, get_effect
 from tuner.effects.baselines import NAMES, seat_defaults
 from tuner.effects.kernel import simulate_effect
-from tuner.effects.shapes import PLACES, SHAPE_EFFECTS, SHAPES
+from tuner.effects.shapes import PLACES, SHAPE_EFFECTS
 from tuner.effects.shapes import cushion, damper_mount, pivots
 
 OUTPUTS = ("seat_acc", "travel", "rel_vel")
@@ -100,8 +100,9 @@ def test_steady_sliding_friction_is_the_coulomb_levels_plus_the_static_excess():
     values = {"f_slip_1_N": 8.0, "f_slip_2_N": 12.0, "f_slip_3_N": 5.0, "stroke_m": 0.4e-3,
               "F_static_excess_N": 20.0, "v_stick_m_s": 0.01}
     base = {"F_0": 10.0}
-    assert pivots.steady_friction(0.3, values, base) == pytest.approx(35.0, rel=1e-12)    # exp(-900): no excess
-    assert pivots.steady_friction(-0.01, values, base) == pytest.approx(-(35.0 + 20.0 / math.e), rel=1e-12)
+    # the excess's decay 1 / (1 + r + r^2/2 + r^3/6), r = (v / v_s)^2: 3/8 at v_s, 1e-7 of it at 30 v_s
+    assert pivots.steady_friction(0.3, values, base) == pytest.approx(35.0, rel=1e-7)
+    assert pivots.steady_friction(-0.01, values, base) == pytest.approx(-(35.0 + 20.0 * 3.0 / 8.0), rel=1e-12)
     assert pivots.steady_friction(0.0, values, base) == 0.0                                # the smoothed sgn
 
 
@@ -124,6 +125,20 @@ def test_the_kernels_pivots_are_the_loop_of_their_own_element(base_acc):
     err = np.abs(loop[20::20] - applied)
     assert np.quantile(err, 0.9) < 1e-3 * forces.sum()
     assert err.max() < 0.03 * forces.sum()
+
+
+def test_pivot_rate_estimate_is_the_elements_steepest_slope():
+    """fastest_rate's slip term 2 V_MAX / d: the largest |d(dz/dt)/dz| of the element's law over
+    speeds up to V_MAX_M_S and every deflection it reaches (|w| <= 1), by differences here."""
+    from tuner.effects.baselines import coefficients
+    coef = coefficients(get_baseline("seat_linear").full(np.array([[20e3, 700.0]])))
+    d = 0.5e-3
+    est = pivots.fastest_rate(coef, np.array([[0.0, 1e-3, 1e-3, d, 0.0, 0.01]]), 1e3)[0]
+    v = np.linspace(-pivots.V_MAX_M_S, pivots.V_MAX_M_S, 41)
+    z = np.linspace(-d, d, 201)
+    slope = max(abs(pivots.slip_rate(vi, zi + 1e-9, d) - pivots.slip_rate(vi, zi - 1e-9, d)) / 2e-9
+                for vi in v for zi in z)
+    assert est == pytest.approx(slope, rel=1e-3)
 
 
 # -------------------------------------------------------------------------------------- damper mount
@@ -185,6 +200,14 @@ def test_mount_reading_of_a_known_mount():
         abs(damper_mount.maxwell_stiffness(30.0, [k_m], [c_s / k_m])), rel=1e-9)
     none = eff.read_shape(dict(values, k_branch_2_N_per_m=0.0, damper_share=0.0), base, {})
     assert none.shape == "linear"
+    # on 001's seat the place holds the damper chain too: the mean of its rebound and compression
+    # Maxwell stiffness K_b (j w C / K_b) / (1 + j w C / K_b) beside C_s, whether branches are fitted or not
+    seat = dict(zip(NAMES, seat_defaults()[0]))
+    chain = eff.read_shape(dict(values, k_branch_2_N_per_m=0.0, damper_share=0.0), seat, {}).numbers
+    w = 2 * math.pi * 30.0
+    expected = 1j * w * seat["C_s"] + sum(0.5 * seat["K_b"] * 1j * w * c / seat["K_b"] / (1 + 1j * w * c / seat["K_b"])
+                                          for c in (seat["C_1"], seat["C_2"]))
+    assert chain["stiffness_high_N_per_m"] == pytest.approx(abs(expected), rel=1e-9)
 
 
 # --------------------------------------------------------------------------------------------- cushion

@@ -44,8 +44,8 @@ U_MAX_M = 0.03              # the largest cushion deflection the stability estim
 
 PARAMETERS = (
     EffectParameter("cushion_share", "-", 0.5, 0.02, 0.9, 0.0, "share of the mass m riding on the cushion"),
-    EffectParameter("f_cushion_hz", "Hz", 6.0, 1.5, 25.0, 6.0, "natural frequency of the payload on the cushion at rest",
-                    log=True),
+    EffectParameter("f_cushion_hz", "Hz", 6.0, 1.5, 25.0, 6.0,
+                    "natural frequency of the payload on the cushion at rest", log=True),
     EffectParameter("zeta_cushion", "-", 0.25, 0.02, 1.0, 0.25, "damping ratio of the cushion", log=True),
     EffectParameter("cushion_knot_m", "m", 3e-3, 0.5e-3, 20e-3, 3e-3, "deflection from rest where the rates change",
                     log=True, shape=True),
@@ -145,6 +145,8 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
         shape, tail = "frequency_dependent", f"linear to {mm(u_c)} of compression (rate x{r_c:.2g}): a cushion mode"
     curves = (Curve("deflection", "m", tuple(map(float, u)), tuple(map(float, force)),
                     tuple(0.0 for _ in u)),)
+    if r_e >= RATE_CHANGE or r_e <= 1.0 / RATE_CHANGE:
+        tail += f"; on extension its rate is x{r_e:.2g} by {mm(u_e)}"
     return ShapeReading("cushion", shape, f"{head}, {tail}", curves, numbers)
 
 

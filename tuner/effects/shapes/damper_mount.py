@@ -138,7 +138,8 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     change = float(np.max(np.abs(total - base) / np.maximum(np.abs(base), 1e-300))) if np.any(base) else math.inf
     corner = corner_frequency(f, total)
     numbers = {"corner_frequency_hz": corner, "stiffness_low_N_per_m": float(abs(total[0])),
-               "stiffness_high_N_per_m": float(abs(total[-1])), "loss_angle_low_deg": float(np.degrees(np.angle(total[0]))),
+               "stiffness_high_N_per_m": float(abs(total[-1])),
+               "loss_angle_low_deg": float(np.degrees(np.angle(total[0]))),
                "loss_angle_high_deg": float(np.degrees(np.angle(total[-1]))), "largest_change": change,
                "damper_share": share}
     if change >= MIN_CHANGE:

@@ -27,8 +27,9 @@ ONE fitted scale (log, 0.2-10 mm: from a sharp presliding to a rubber loop of se
 lower bound keeps the element's rate 2 |v| / d within 3x the seat's step), the shares fixed here,
 never per case. (A fixed reference stroke taken from the records would need a parameter the fit
 holds fixed, which ``EffectProblem`` has not; the one scale is fitted instead.) Beside the loop, a
-Stribeck-like static excess: F_st exp(-(v/v_s)^2) sgn(v), the force at rest above the sliding level
-(``stiction``'s law), which no rate-independent element can carry. Parameters: f_1 (rigid), f_2, f_3,
+Stribeck-like static excess: F_st d(v/v_s) sgn(v), the force at rest above the sliding level, d
+``stiction``'s Gaussian exp(-(v/v_s)^2) to third order (``stick_decay``), which no rate-independent
+element can carry. Parameters: f_1 (rigid), f_2, f_3,
 stroke_m, F_st, v_s (v_s a ``shape`` parameter: half of a scan keeps 10 mm/s). On 001's seat f_1 and
 the baseline's F_0 are one Coulomb level (only their sum reaches the data; the reading adds them).
 Off: f_i = 0 and F_st = 0 (the states are driven but carry no force), with the stroke at its upper
@@ -48,7 +49,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from ..base import Effect, EffectParameter, saturation, stribeck_decay
+from ..base import Effect, EffectParameter, saturation
 from .reading import Curve, ShapeReading, curve_grid, mm
 
 NAME = "pivots_shape"
@@ -67,8 +68,10 @@ LOOP_STEPS = 400                    # RK4 steps a side of the reading's loop
 
 PARAMETERS = (
     EffectParameter("f_slip_1_N", "N", 5.0, 0.0, 80.0, 0.0, "slip force of the rigid element (a Coulomb slider)"),
-    EffectParameter("f_slip_2_N", "N", 5.0, 0.0, 80.0, 0.0, "slip force of the stiffer elastic element (stroke 1 x stroke_m)"),
-    EffectParameter("f_slip_3_N", "N", 5.0, 0.0, 80.0, 0.0, "slip force of the softer elastic element (stroke 4 x stroke_m)"),
+    EffectParameter("f_slip_2_N", "N", 5.0, 0.0, 80.0, 0.0,
+                    "slip force of the stiffer elastic element (stroke 1 x stroke_m)"),
+    EffectParameter("f_slip_3_N", "N", 5.0, 0.0, 80.0, 0.0,
+                    "slip force of the softer elastic element (stroke 4 x stroke_m)"),
     EffectParameter("stroke_m", "m", 1e-3, 0.2e-3, 10e-3, 10e-3,
                     "slip stroke of the stiffer elastic element (the softer one's 4x it)", log=True),
     EffectParameter("F_static_excess_N", "N", 0.0, 0.0, 80.0, 0.0, "static friction above the sliding level"),
@@ -94,11 +97,23 @@ INV_SHARES = tuple(1.0 / s for s in STROKE_SHARES)
 
 
 @nb.njit(inline="always")
+def stick_decay(v, v_stick):
+    """How much of the static excess is left at speed v: 1 / (1 + r + r^2/2 + r^3/6), r = (v / v_s)^2,
+    the Gaussian exp(-r) of ``stiction`` to within 2 % up to v_s (its Taylor series to third order),
+    with a longer tail beyond (6 / r^3). Why not the exp itself: numba's exp keeps the kernel's rows
+    out of SIMD lanes; with it this shape, like ``stiction``, cost 1.2 ms a 20 s record and set
+    where ``hysteresis`` costs 0.25 ms (measured, 4 sub-steps both)."""
+    r = v / v_stick
+    r = r * r
+    return 1.0 / (1.0 + r * (1.0 + r * (0.5 + r * (1.0 / 6.0))))
+
+
+@nb.njit(inline="always")
 def hook(x, v, y, z2, z3, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale,
          f1, f2, f3, stroke, f_static, v_stick):
     inv_d = 1.0 / stroke                   # one division: the hook runs at every RK4 stage
     w2, w3 = z2 * inv_d * INV_SHARES[0], z3 * inv_d * INV_SHARES[1]
-    sliding = (f1 + f_static * stribeck_decay(v, v_stick)) * saturation(v * fscale)
+    sliding = (f1 + f_static * stick_decay(v, v_stick)) * saturation(v * fscale)
     return f2 * w2 + f3 * w3 + sliding, slip_rate_of(v, w2), slip_rate_of(v, w3)
 
 
@@ -158,6 +173,12 @@ def element_arrays(values: dict) -> tuple[np.ndarray, np.ndarray]:
     return forces, strokes
 
 
+def stick_decay_np(v, v_stick):
+    """``stick_decay`` on arrays."""
+    r = (np.asarray(v, dtype=float) / v_stick) ** 2
+    return 1.0 / (1.0 + r * (1.0 + r * (0.5 + r / 6.0)))
+
+
 def steady_friction(v, values: dict, baseline: dict) -> np.ndarray:
     """The place's total friction [N] in steady sliding at speed v [m/s] (the elements saturated):
     the baseline's Coulomb F_0, every element's slip force sum f_i, and the static excess, each times sgn v
@@ -166,7 +187,7 @@ def steady_friction(v, values: dict, baseline: dict) -> np.ndarray:
     v = np.asarray(v, dtype=float)
     sgn = np.clip(v / FRICTION_WIDTH_M_S, -1.0, 1.0)
     forces, _ = element_arrays(values)
-    excess = values["F_static_excess_N"] * np.exp(-(v / values["v_stick_m_s"]) ** 2)
+    excess = values["F_static_excess_N"] * stick_decay_np(v, values["v_stick_m_s"])
     return (baseline.get("F_0", 0.0) + values["f_slip_1_N"] + forces.sum() + excess) * sgn
 
 
@@ -183,7 +204,7 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     Numbers (SI): ``coulomb_N`` (F_0 + f_1), ``loop_friction_N`` (the elastic elements' loop energy
     over +-travel_max_m as the Coulomb force that dissipates as much, area / (4 travel)),
     ``sliding_N`` (the two), ``breakaway_N`` (plus the static excess: the force at rest),
-    ``static_excess_N``, ``stick_speed_m_s`` (where the excess has fallen to 1/e),
+    ``static_excess_N``, ``stick_speed_m_s`` (where the excess has fallen to 3/8, the Gaussian's 1/e),
     ``presliding_stroke_m`` (the stroke after a reversal over which the elastic loop swings half way),
     ``presliding_stiffness_N_per_m`` (sum k_i of the elastic elements), ``loop_area_J`` (theirs), and
     ``loop_saturation_N`` (every slip force, F_0 and the rigid slider's included: the steady-sliding
@@ -224,7 +245,8 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     elif loop:
         shape = "hysteretic"
         sentence = (f"the pivots carry a rate-independent loop worth {friction:.3g} N of friction over the "
-                    f"travel, presliding over {mm(stroke)} after a reversal, beside {coulomb:.3g} N of Coulomb friction")
+                    f"travel, presliding over {mm(stroke)} after a reversal, beside {coulomb:.3g} N of Coulomb "
+                    "friction")
     else:
         shape = "stick_slip"
         sentence = f"the pivots slide at {sliding:.3g} N with a friction step at zero speed"
