@@ -8,7 +8,7 @@ it, with a rate-independent law (the trick of the Dahl law in ``tuner.effects.hy
 v - z|v|/d, whose saturation is gradual from the first millimetre on), here elastic until the
 spring nears its slip force and elastic on unloading:
 
-    w = z / d,     dz/dt = v - max(v w, 0) w          (``slip_rate``)
+    w = z / d,     dz/dt = v - max(v w, 0) w          (``slip_rate_of``)
 
 Loading outward (v w > 0) dz/dt = v (1 - w^2): z = d tanh(stroke / d) from rest, the force saturating
 at f_i; unloading (v w < 0) dz/dt = v: the spring's stiffness k_i all the way back through zero.
@@ -24,14 +24,14 @@ fitted by three elastic elements at 0.1 mm strokes left 0.039 of gap at the trut
 smoothed law: 1e-4 or less), and the fit then hid the friction in the static excess. The elastic
 elements' strokes are not fitted one by one: d_i = ``stroke_m`` x STROKE_SHARES (1, 4), ``stroke_m``
 ONE fitted scale (log, 0.2-10 mm: from a sharp presliding to a rubber loop of several mm; its
-lower bound keeps the element's rate 2 |v| / d within 3x the seat's step), the shares fixed here,
+lower bound keeps the element's rate 2 |v| / d within 4x the seat's sub-steps), the shares fixed here,
 never per case. (A fixed reference stroke taken from the records would need a parameter the fit
 holds fixed, which ``EffectProblem`` has not; the one scale is fitted instead.) Beside the loop, a
 Stribeck-like static excess: F_st d(v/v_s) sgn(v), the force at rest above the sliding level, d
 ``stiction``'s Gaussian exp(-(v/v_s)^2) to third order (``stick_decay``), which no rate-independent
-element can carry. Parameters: f_1 (rigid), f_2, f_3,
-stroke_m, F_st, v_s (v_s a ``shape`` parameter: half of a scan keeps 10 mm/s). On 001's seat f_1 and
-the baseline's F_0 are one Coulomb level (only their sum reaches the data; the reading adds them).
+element can carry. Parameters: f_1 (rigid), f_2, f_3, stroke_m, F_st, v_s (v_s a ``shape``
+parameter: half of a scan keeps 10 mm/s). On 001's seat f_1 and the baseline's F_0 are one Coulomb
+level (only their sum reaches the data; the reading adds them).
 Off: f_i = 0 and F_st = 0 (the states are driven but carry no force), with the stroke at its upper
 bound, so that the driven states' rate estimate asks the baseline's own step and the off set runs
 the baseline's arithmetic bit for bit.
@@ -101,8 +101,8 @@ def stick_decay(v, v_stick):
     """How much of the static excess is left at speed v: 1 / (1 + r + r^2/2 + r^3/6), r = (v / v_s)^2,
     the Gaussian exp(-r) of ``stiction`` to within 2 % up to v_s (its Taylor series to third order),
     with a longer tail beyond (6 / r^3). Why not the exp itself: numba's exp keeps the kernel's rows
-    out of SIMD lanes; with it this shape, like ``stiction``, cost 1.2 ms a 20 s record and set
-    where ``hysteresis`` costs 0.25 ms (measured, 4 sub-steps both)."""
+    out of SIMD lanes; with it a 20 s record and set of this shape cost 4.8x ``hysteresis``'s (as
+    ``stiction``'s does), 1.9x without (measured side by side, 4 sub-steps all)."""
     r = v / v_stick
     r = r * r
     return 1.0 / (1.0 + r * (1.0 + r * (0.5 + r * (1.0 / 6.0))))
@@ -145,9 +145,11 @@ def loop_force(path_m, forces, strokes, steps_per_segment, rigid_N=0.0):
     xs[0] = path_m[0]
     out[0] = 0.0
     k = 1
+    u = 1.0
     for s in range(n_seg):
         dx = (path_m[s + 1] - path_m[s]) / steps_per_segment
-        u = 1.0 if dx > 0 else -1.0
+        if dx != 0.0:                   # a segment that does not move keeps the last direction
+            u = 1.0 if dx > 0 else -1.0
         h = abs(dx)
         for _ in range(steps_per_segment):
             total = 0.0
