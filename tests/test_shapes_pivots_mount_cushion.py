@@ -354,3 +354,21 @@ def test_a_hardening_payload_reads_as_a_hardening_cushion():
     assert r.numbers["rate_ratio_compression"] == pytest.approx(1.0 / (1.0 - h * u) ** 2, rel=0.25)
     assert r.numbers["payload_share"] == pytest.approx(0.6, abs=0.05)
     assert r.numbers["f_rest_hz"] == pytest.approx(6.0, rel=0.05)
+
+
+def test_a_linear_payload_reads_as_a_cushion_mode_not_a_hardening():
+    """The negative control of the hardening case: sandbags (h = 0) read as a linear cushion mode."""
+    values = {"payload_fraction": 0.6, "f_payload_hz": 6.0, "zeta_payload": 0.25, "hardening_per_m": 0.0}
+    case, base_fit, best, r = _recover("payload_compliance", "cushion_shape", effect_values=values)
+    assert best.f < 0.1 * base_fit.f
+    assert (r.place, r.shape) == ("cushion", "frequency_dependent")
+    assert abs(r.numbers["rate_ratio_compression"] - 1.0) < 0.2
+    assert r.numbers["f_rest_hz"] == pytest.approx(6.0, rel=0.05)
+
+
+@pytest.mark.parametrize("shape_name, place", [("pivots_shape", "pivots"), ("damper_mount_shape", "damper_mount")])
+def test_a_seat_with_nothing_missing_reads_as_nothing(shape_name, place):
+    """The null control: fitted to a linear seat with no effect, the shapes read linear (nothing to
+    see) at their place, not a friction or a mount the records do not hold."""
+    _, _, _, r = _recover("none", shape_name, baseline="seat_linear")
+    assert (r.place, r.shape) == (place, "linear")

@@ -25,7 +25,7 @@ reach, taken as the quasi-static ones where the spring carries the payload's lar
 (``context["seat_acc_max_m_s2"]``; below the cushion's mode the payload moves with the pan, whose
 accelerometer that is). Class: ``hardening`` when the rate at the largest compression is RATE_CHANGE
 x the rate at rest or more (a stiffening foam), else ``frequency_dependent`` (a linear cushion mode:
-what it adds is a resonance).
+what it adds is a resonance); ``linear`` (nothing to see) below a payload share of MIN_SHARE.
 """
 from __future__ import annotations
 
@@ -40,6 +40,7 @@ from .reading import RATE_CHANGE, Curve, ShapeReading, mm
 NAME = "cushion_shape"
 HINGE_WIDTH = 0.15          # the hinge's rounding over the knot distance (its rate at rest: 0.6 % of r)
 MIN_RATE_CHANGE = -0.8      # the softest rate past the extension knot: 0.2 x the rate at rest
+MIN_SHARE = 0.05            # a payload share below this reads as no cushion (the bound is 0.02)
 U_MAX_M = 0.03              # the largest cushion deflection the stability estimate assumes
 
 PARAMETERS = (
@@ -139,7 +140,9 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
                "compression_max_m": u_c, "extension_max_m": u_e, "rate_ratio_compression": r_c,
                "rate_ratio_extension": r_e, "knot_m": float(values["cushion_knot_m"])}
     head = f"{values['cushion_share']:.0%} of the mass ({m_p:.3g} kg) rides on a cushion of {f_rest:.3g} Hz at rest"
-    if r_c >= RATE_CHANGE:
+    if values["cushion_share"] < MIN_SHARE:
+        shape, tail = "linear", "too little to see"
+    elif r_c >= RATE_CHANGE:
         shape, tail = "hardening", f"that stiffens {r_c:.2g}x by {mm(u_c)} of compression"
     else:
         shape, tail = "frequency_dependent", f"linear to {mm(u_c)} of compression (rate x{r_c:.2g}): a cushion mode"

@@ -42,7 +42,8 @@ largest travel, from the elements' own ``slip_rate``). Class: ``stick_slip`` whe
 exceeds the sliding level by STICK_EXCESS_SHARE (a breakaway); ``hysteretic`` when the elastic
 elements' loop dissipates more than the rigid slider adds and swings half way over a stroke of
 STEP_STROKE_SHARE of the largest travel or more (and STEP_STROKE_FLOOR_M: a rate-independent loop
-with gradual presliding); else ``stick_slip`` (a friction step at zero speed, a Coulomb law).
+with gradual presliding); else ``stick_slip`` (a friction step at zero speed, a Coulomb law); and
+``linear`` (nothing to see) when all the shape adds is below NEGLIGIBLE_N.
 """
 from __future__ import annotations
 
@@ -64,6 +65,8 @@ V_STICK_MAX_M_S = 0.03              # a static excess that held to 0.1 m/s (stic
                                     # sliding level over most of a seat's speeds: a Coulomb friction's fit
                                     # took it there (18 N "stuck" below 0.1 m/s, 0.3 N sliding), and that
                                     # level is the elements' to carry
+NEGLIGIBLE_N = 1.0                  # a fitted friction below this (rigid slider, loop and excess together)
+                                    # reads as nothing: a fit to a seat with none put 0.14 N there
 LOOP_STEPS = 400                    # RK4 steps a side of the reading's loop
 
 PARAMETERS = (
@@ -240,7 +243,11 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
                "loop_area_J": area, "loop_saturation_N": float(forces.sum()) + coulomb}
     breaks = excess > 0 and excess >= STICK_EXCESS_SHARE * sliding
     loop = friction > values["f_slip_1_N"] and stroke >= max(STEP_STROKE_SHARE * travel, STEP_STROKE_FLOOR_M)
-    if breaks:
+    if float(values["f_slip_1_N"]) + friction + excess < NEGLIGIBLE_N:
+        shape = "linear"
+        sentence = (f"the pivots add {values['f_slip_1_N'] + friction + excess:.2g} N of friction at most: "
+                    "nothing the records can see")
+    elif breaks:
         shape = "stick_slip"
         sentence = (f"the pivots stick below {values['v_stick_m_s']:.2g} m/s with a breakaway of {breakaway:.3g} N "
                     f"(sliding at {sliding:.3g} N)")
