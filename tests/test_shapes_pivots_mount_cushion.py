@@ -372,3 +372,18 @@ def test_a_seat_with_nothing_missing_reads_as_nothing(shape_name, place):
     see) at their place, not a friction or a mount the records do not hold."""
     _, _, _, r = _recover("none", shape_name, baseline="seat_linear")
     assert (r.place, r.shape) == (place, "linear")
+
+
+def test_readers_take_the_diagnosis_context_of_main():
+    """The diagnosis passes travel_max_m, velocity_max_m_s and fs_hz only: the cushion then reads at a
+    sine's acceleration v^2 / x of those ranges, the pivots over them; an empty context reads at the
+    defaults."""
+    eff = SHAPE_EFFECTS["cushion_shape"]
+    linear = dict(zip(eff.names, eff.values(cushion_share=0.5, f_cushion_hz=6.0)))
+    r = eff.read_shape(linear, {"m": 65.0}, {"travel_max_m": 0.02, "velocity_max_m_s": 0.4, "fs_hz": 200.0})
+    assert r.numbers["compression_max_m"] == pytest.approx(0.4 ** 2 / 0.02 / (2 * math.pi * 6.0) ** 2, rel=1e-6)
+    piv = SHAPE_EFFECTS["pivots_shape"]
+    values = dict(zip(piv.names, piv.default_values()))
+    assert piv.read_shape(values, {"F_0": 10.0}, {}).place == "pivots"
+    mount = SHAPE_EFFECTS["damper_mount_shape"]
+    assert mount.read_shape(dict(zip(mount.names, mount.default_values())), {"C_s": 700.0}, {}).place == "damper_mount"

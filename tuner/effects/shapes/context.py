@@ -4,7 +4,9 @@ A fitted shape is read over the travel, speeds, accelerations and band the recor
 a range picked per case: outside it the fit says nothing. Keys (SI): ``travel_max_m`` (largest
 |travel|), ``velocity_max_m_s`` (largest |relative velocity|, the travel's central difference),
 ``seat_acc_max_m_s2`` (largest |seat acceleration|), ``fs_hz``, ``band_hz`` ((low, high): the input
-band, default 0.5 Hz to the smaller of 30 Hz and 0.4 fs).
+band, default 0.5 Hz to the smaller of 30 Hz and 0.4 fs). A reader given fewer keys falls back on
+``DEFAULT_TRAVEL_M`` and ``DEFAULT_VELOCITY_M_S`` (those of ``shapes.library`` on main: 20 mm,
+0.3 m/s) and, for the acceleration, on ``acceleration_scale``: what a sine of those ranges reaches.
 """
 from __future__ import annotations
 
@@ -12,6 +14,24 @@ import numpy as np
 
 BAND_LOW_HZ = 0.5           # the field records' input band (tuner.datasets.field's road spectra)
 BAND_HIGH_HZ = 30.0
+DEFAULT_TRAVEL_M = 0.02
+DEFAULT_VELOCITY_M_S = 0.3
+
+
+def ranges(context: dict) -> tuple[float, float]:
+    """(travel_max_m, velocity_max_m_s) of ``context``, the defaults where absent."""
+    context = context or {}
+    return (float(context.get("travel_max_m") or DEFAULT_TRAVEL_M),
+            float(context.get("velocity_max_m_s") or DEFAULT_VELOCITY_M_S))
+
+
+def acceleration_scale(context: dict) -> float:
+    """``seat_acc_max_m_s2`` of ``context``, else v_max^2 / x_max of its ranges (a sine's peak
+    acceleration from its peak speed and travel) [m/s^2]."""
+    if (context or {}).get("seat_acc_max_m_s2"):
+        return float(context["seat_acc_max_m_s2"])
+    travel, speed = ranges(context)
+    return speed * speed / travel
 
 
 def reading_context(records) -> dict:

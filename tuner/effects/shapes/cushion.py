@@ -35,6 +35,7 @@ import numba as nb
 import numpy as np
 
 from ..base import Effect, EffectParameter
+from .context import acceleration_scale
 from .reading import RATE_CHANGE, Curve, ShapeReading, mm
 
 NAME = "cushion_shape"
@@ -120,11 +121,12 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     """The fitted cushion as a place and a shape class with numbers.
 
     ``context``: ``seat_acc_max_m_s2`` (the largest |seat acceleration| of the records [m/s^2]: the
-    payload's acceleration the cushion's spring carries at its largest deflection). Numbers (SI):
+    payload's acceleration the cushion's spring carries at its largest deflection; where absent,
+    ``shapes.context.acceleration_scale`` estimates it from the travel and speed ranges). Numbers (SI):
     ``payload_share``, ``payload_mass_kg``, ``f_rest_hz`` (the frequency on the tangent at rest),
     ``compression_max_m`` / ``extension_max_m`` (the deflections read), ``rate_ratio_compression`` /
     ``rate_ratio_extension`` (the tangent rate there over the rate at rest), ``knot_m``."""
-    acc = float(context["seat_acc_max_m_s2"])
+    acc = acceleration_scale(context)
     law = lambda u: _spring_np(u, values)[0]          # noqa: E731
     u_c = deflection_carrying(acc, law, -1.0)
     u_e = deflection_carrying(acc, law, 1.0)

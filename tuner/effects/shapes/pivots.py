@@ -51,6 +51,7 @@ import numba as nb
 import numpy as np
 
 from ..base import Effect, EffectParameter, saturation
+from .context import ranges
 from .reading import Curve, ShapeReading, curve_grid, mm
 
 NAME = "pivots_shape"
@@ -202,7 +203,7 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     ``context``: ``travel_max_m`` (the largest |travel| the records cover [m]: the loop's stroke and
     the scale a presliding stroke is judged against) and ``velocity_max_m_s`` (the largest |relative
     velocity| [m/s]: the sliding curve's range); ``shapes.context.reading_context`` makes both from
-    records. The loop is read over the travel the records reach, not at its asymptote: an element
+    records (``shapes.context.ranges``' defaults where absent). The loop is read over the travel the records reach, not at its asymptote: an element
     whose stroke is beyond the travel never slips there, it is a spring, and dissipates nothing.
     The Coulomb level is the baseline's F_0 and the rigid slider together (on 001's seat only their
     sum reaches the data, so the class is judged on what the elastic elements add beside it).
@@ -215,8 +216,7 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     ``loop_saturation_N`` (every slip force, F_0 and the rigid slider's included: the steady-sliding
     level of the velocity curve)."""
     from ...models.seat import FRICTION_WIDTH_M_S
-    travel = float(context["travel_max_m"])
-    speed = float(context["velocity_max_m_s"])
+    travel, speed = ranges(context)
     forces, strokes = element_arrays(values)
     f_0 = float(baseline.get("F_0", 0.0))
     coulomb = f_0 + float(values["f_slip_1_N"])
