@@ -6,33 +6,25 @@ and shape (``effect`` keeps naming the nearest library effect, so that readers o
 working). A member is read at the FINAL set's fit -- the values every member has once all are in --
 on the baseline refitted with them: what the verdict's model says, not what a rung said on its way.
 
-The curves span what the records cover (``reading_context``): the largest |travel| and |relative
-velocity| over the train and holdout records (measured travel, else the fitted baseline's simulated
-travel on the holdout), at the 99.5th percentile so that one spike does not set the range.
+The curves span what the records cover (``reading_context``, ``tuner.effects.shapes.context``): |travel|,
+|relative velocity| and |seat acceleration| over the train and holdout records (measured travel, else
+the fitted baseline's simulated travel on the holdout), at the 99.5th percentile so that one spike
+does not set the range.
 """
 from __future__ import annotations
 
-import numpy as np
-
 from ...effects.sets import members
-from ...effects.shapes import read
-
-RANGE_PERCENTILE = 99.5
+from ...effects.shapes import context, read
 
 
 def reading_context(train, holdout, k: int, simulated_travel=None) -> dict:
-    """{"travel_max_m", "velocity_max_m_s", "fs_hz"} of the records after sample ``k``: measured travel
-    where the records have it, else ``simulated_travel`` (per holdout record) [m]."""
-    travels = [np.asarray(r.travel, dtype=float)[k:] for r in list(train) + list(holdout) if r.travel is not None]
-    if not travels and simulated_travel is not None:
-        travels = [np.asarray(t, dtype=float)[k:] for t in simulated_travel]
-    fs = float(holdout[0].fs_hz)
-    if not travels:
-        return {"fs_hz": fs}
-    x = np.concatenate(travels)
-    v = np.concatenate([np.gradient(t) * fs for t in travels])
-    return {"travel_max_m": float(np.percentile(np.abs(x), RANGE_PERCENTILE)),
-            "velocity_max_m_s": float(np.percentile(np.abs(v), RANGE_PERCENTILE)), "fs_hz": fs}
+    """``shapes.context.reading_context`` of the train and holdout records after sample ``k`` (the
+    baseline's simulated holdout travel where the records have none)."""
+    records = list(train) + list(holdout)
+    if all(r.travel is None for r in records):
+        return context.reading_context(holdout, k, simulated_travel) if simulated_travel is not None else {
+            "fs_hz": float(holdout[0].fs_hz)}
+    return context.reading_context(records, k)
 
 
 def read_set(candidate, result, base, context: dict) -> list:

@@ -34,16 +34,29 @@ def acceleration_scale(context: dict) -> float:
     return speed * speed / travel
 
 
-def reading_context(records) -> dict:
-    """The ranges ``records`` (with ``travel`` and ``seat_acc``) cover, as the keys above."""
+RANGE_PERCENTILE = 99.5     # of |travel|, |rate| and |seat acceleration|: one spike does not set the range
+
+
+def reading_context(records, skip: int = 0, simulated_travel=None) -> dict:
+    """The ranges ``records`` cover after sample ``skip``, as the keys above, each the
+    ``RANGE_PERCENTILE`` of its magnitude: measured travel where the records have it, else
+    ``simulated_travel`` (one array per record, e.g. the fitted baseline's) [m]."""
     records = tuple(records)
     if not records:
         raise ValueError("a reading context needs at least one record")
     fs = float(records[0].fs_hz)
-    travel = [np.asarray(r.travel, dtype=float) for r in records if r.travel is not None]
+    travel = [np.asarray(r.travel, dtype=float)[skip:] for r in records if r.travel is not None]
+    if not travel and simulated_travel is not None:
+        travel = [np.asarray(t, dtype=float)[skip:] for t in simulated_travel]
     if not travel:
-        raise ValueError("a reading context needs records with travel")
-    return {"travel_max_m": float(max(np.max(np.abs(t)) for t in travel)),
-            "velocity_max_m_s": float(max(np.max(np.abs(np.gradient(t))) * fs for t in travel)),
-            "seat_acc_max_m_s2": float(max(np.max(np.abs(r.seat_acc)) for r in records)),
-            "fs_hz": fs, "band_hz": (BAND_LOW_HZ, min(BAND_HIGH_HZ, 0.4 * fs))}
+        raise ValueError("a reading context needs records with travel, or the simulated travel")
+    seat = [np.asarray(r.seat_acc, dtype=float)[skip:] for r in records if r.seat_acc is not None]
+    out = {"travel_max_m": _reach(travel), "velocity_max_m_s": _reach([np.gradient(t) * fs for t in travel]),
+           "fs_hz": fs, "band_hz": (BAND_LOW_HZ, min(BAND_HIGH_HZ, 0.4 * fs))}
+    if seat:
+        out["seat_acc_max_m_s2"] = _reach(seat)
+    return out
+
+
+def _reach(signals) -> float:
+    return float(np.percentile(np.abs(np.concatenate(signals)), RANGE_PERCENTILE))
