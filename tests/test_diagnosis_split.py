@@ -61,7 +61,9 @@ def one_rung(swap_stats):
 def test_a_reversed_order_on_the_swapped_split_flags_the_two_and_keeps_the_holdout_pick():
     out = one_rung({"baseline": (1.0, 0.01), "end_stop": (0.6, 0.01), "stiction": (0.3, 0.01)})
     rung = out.rungs[0]
-    assert rung.added == "end_stop" and rung.ambiguous_with == ("stiction",)
+    # stiction acts at the pivots, the stop at the main spring: flagged as another place, not a same-place tie
+    assert rung.added == "end_stop" and rung.ambiguous_with == ()
+    assert rung.ambiguous_places == (("pivots", "stiction", 0.5),)
     assert rung.swapped["gain"] == pytest.approx(0.4)
     assert rung.swapped["interval"][0] > 0 and rung.swapped["confidence"] == 0.0
 
@@ -69,7 +71,7 @@ def test_a_reversed_order_on_the_swapped_split_flags_the_two_and_keeps_the_holdo
 def test_a_swapped_split_that_cannot_order_them_leaves_the_holdout_order():
     out = one_rung({"baseline": (1.0, 0.01), "end_stop": (0.5, 0.2), "stiction": (0.45, 0.01)})
     rung = out.rungs[0]
-    assert rung.added == "end_stop" and rung.ambiguous_with == ()
+    assert rung.added == "end_stop" and rung.ambiguous_with == () and rung.ambiguous_places == ()
     assert 0.0 <= rung.swapped["confidence"] < 1.0
 
 
@@ -120,8 +122,10 @@ def two_rungs(gap_without_added):
     def score(raw):
         return SimpleNamespace(effect=raw["effect"].name, holdout_gap=holdout.stats[raw["effect"].name][0])
 
-    return climb(singles, fit_next, score, holdout, None, 1.0, 0.001, OPT,
-                 without_added=lambda raw, level: gap_without_added)
+    def without(raw, name):     # rung 1: the end stop taken out leaves the baseline's gap (1.0)
+        return gap_without_added if name == "gain_error" else 1.0
+
+    return climb(singles, fit_next, score, holdout, None, 1.0, 0.001, OPT, without=without)
 
 
 def test_a_rung_whose_gain_is_a_better_fit_of_the_set_below_is_not_named():

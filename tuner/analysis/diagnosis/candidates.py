@@ -49,6 +49,21 @@ def fit_candidate(base, effect, train, holdout, baseline_fit, seed_key, seed, op
             "sims": [s["seat_acc"][0] for s in sims], "time_s": time.perf_counter() - t0}
 
 
+def refit_candidate(base, effect, train, holdout, start, seed, opt: DiagnosisOptions) -> dict:
+    """Re-identify baseline + ``effect`` on train from ``start`` (search coordinates: the baseline's
+    free parameters, then the effect's) alone, with every parameter free, and simulate holdout; the
+    answer ``fit_candidate`` gives. For the backward pass of the ladder (``ladder.prune``): a set
+    without one member, from the values its members had in the larger set's fit, needs no scan."""
+    single_blas_thread()
+    t0 = time.perf_counter()
+    problem = EffectProblem(base, effect, tuple(train), opt.skip_s)
+    best = simplest_form(problem, fit(problem, seed=seed, starts=[np.asarray(start, dtype=float)], tol=opt.fit_tol),
+                         opt.fit_tol)
+    sims = problem.with_records(tuple(holdout)).simulate(best.x[None, :])
+    return {"effect": effect, "fit": best, "problem": problem, "n_evaluations": best.n_evaluations,
+            "sims": [s["seat_acc"][0] for s in sims], "time_s": time.perf_counter() - t0}
+
+
 def simplest_form(problem, best, tol: float):
     """``best`` with each ``shape`` parameter (``EffectParameter.shape``) put back to its default where
     that raises the train gap by at most ``tol`` (relative: the polish's own tolerance), i.e. where the

@@ -205,9 +205,9 @@ def _readings(ladder, params: dict, baseline_params: dict) -> str:
     return "; ".join(out)
 
 
-def ladder_sentence(ladder, base_gap, floor_gap, final, stop, opt: DiagnosisOptions) -> str:
-    """The set that explains the gap, rung by rung (gap after each, parameters), its ambiguities and
-    why the ladder stopped."""
+def ladder_sentence(ladder, base_gap, floor_gap, final, stop, opt: DiagnosisOptions, dropped=()) -> str:
+    """The set that explains the gap, rung by rung (gap after each, parameters), what the backward pass
+    took out (``dropped``: [{effect, own_gain_floors}]), its ambiguities and why the ladder stopped."""
     names = " + ".join(r["effect"] for r in ladder)
     last = ladder[-1]
     text = (f"{names} explain{'s' if len(ladder) == 1 else ''} the gap: the holdout gap falls from {base_gap:.3g} to "
@@ -217,6 +217,8 @@ def ladder_sentence(ladder, base_gap, floor_gap, final, stop, opt: DiagnosisOpti
         steps = "; ".join(f"+ {r['effect']} -> {r['gap_after']:.3g} ({r['share_of_left_pct']:.0f} % of what was left)"
                           for r in ladder)
         text += f". Ladder: {steps}"
+    if dropped:
+        text += ("; " + dropped_clause(dropped))
     text += f". Fitted: {_params_text(final.params)}."
     readings = _readings(ladder, final.params, final.baseline_params)
     if readings:
@@ -229,15 +231,32 @@ def ladder_sentence(ladder, base_gap, floor_gap, final, stop, opt: DiagnosisOpti
         # not a cure, a caution: such a rung gains on the swapped split too (split.py), so only the words can warn
         text += ("; then a later rung can stand for the shape of an earlier one." if len(ladder) > 1 else ".")
     for r in ladder:
-        if r["ambiguous_with"]:
-            text += (f" {r['effect']} cannot be told apart from {', '.join(r['ambiguous_with'])} on this holdout "
-                     f"(bootstrap of its segments); it is named for fewer added parameters (or, at equal count, the "
-                     f"lower gap), and a separating test is proposed.")
+        if r["ambiguous_with"] or r.get("ambiguous_places"):
+            text += f" {ambiguity_clause(r)}"
     named = {r["effect"] for r in ladder}
     for pair, law in ONE_ELEMENT.items():
         if set(pair) <= named:
             text += f" {' and '.join(pair)} are one element here: {law}."
     return text + f" The ladder stopped: {stop}."
+
+
+def dropped_clause(dropped) -> str:
+    """One clause: the members the backward pass took out of the set, with their own gains."""
+    parts = ", ".join(f"{d['effect']} ({d['own_gain_floors']:.2g} noise floor(s))" for d in dropped)
+    return (f"the backward pass took out {parts}: with the others in, taking it out raised the holdout gap by "
+            f"less than a rung must gain, and the rest was refitted")
+
+
+def ambiguity_clause(rung) -> str:
+    """A rung's ties by place: "the main_spring (end_stop ~ cubic_stiffness), or possibly the cushion
+    (payload_compliance)"; the pick is the lowest holdout gap."""
+    same = " ~ ".join([rung["effect"]] + list(rung["ambiguous_with"]))
+    place = rung.get("place") or "its place"
+    text = f"Rung {rung['effect']} reads: the {place} ({same})"
+    if rung.get("ambiguous_places"):
+        text += ", or possibly " + " or ".join(f"the {a['place']} ({a['effect']})" for a in rung["ambiguous_places"])
+    return (text + f", which the holdout bootstrap cannot tell apart; {rung['effect']} is named for the lowest "
+            f"holdout gap (fewer added parameters only within a rung's noise of it), and a separating test is proposed.")
 
 
 # library names that, named together, describe one physical element (the later one refines the first)

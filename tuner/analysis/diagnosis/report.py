@@ -101,6 +101,7 @@ class DiagnosisReport:
                          + " ".join(f"{b['per_record_gap'][r]:14.3g}" for r in recs))
             for e in v["effects"]:
                 amb = f" ~ {', '.join(e['ambiguous_with'])}" if e["ambiguous_with"] else ""
+                amb += "".join(f" | {a['place']}" for a in e.get("ambiguous_places", ()))   # tied at other places
                 lines.append(f"  {('+ ' + e['effect'] + amb)[:34]:34s} {e['gap_after']:9.3g} "
                              + " ".join(f"{e['per_record_gap'][r]:14.3g}" for r in recs))
             lines.append(f"  noise floor {b['noise_floor']:.3g}; the ladder stopped: {v['stop']}")

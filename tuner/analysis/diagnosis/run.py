@@ -15,9 +15,9 @@ from ...effects.baselines import NAMES as SEAT_KERNEL_NAMES
 from ...effects.problem import EffectProblem, fit
 from ...errors import TunerInputError
 from ...parallel import SerialBackend, make_backend, single_blas_thread
-from .candidates import fit_candidate, score_candidate
+from .candidates import fit_candidate, refit_candidate, score_candidate
 from .coverage import travel_coverage
-from .ladder import band_gaps, climb
+from .ladder import band_gaps, climb, set_without
 from .propose import propose_test
 from .resample import BlockResampler
 from .split import SwappedSplit
@@ -157,22 +157,21 @@ def _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend
                                                    _seed_key(c), seed, opt, added=c,
                                                    spawn_key=(8, rung, _seed_key(c))), nxt)
 
-    def without_added(raw, level):
-        """Holdout gap [-] of ``raw``'s fit with its newly added member taken out (the set below it, ``level``,
-        at ``raw``'s values of the other parameters): what the rung's fit gains without that member."""
-        n_new = added_member(raw["effect"]).n_params
-        x = raw["fit"].x[:len(raw["fit"].x) - n_new]
-        sims = [s["seat_acc"][0] for s in level["problem"].with_records(tuple(holdout)).simulate(x[None, :])]
-        if not all(np.all(np.isfinite(a)) for a in sims):
-            return math.inf     # the set below cannot even be simulated there: the member is needed (as score_candidate)
-        return float(np.mean([gap(a, rec.seat_acc, k) for a, rec in zip(sims, holdout)]))
+    def without(raw, name):
+        return gap_without(raw, name, holdout, k)
+
+    def refit(raw, name):
+        """``raw``'s set without ``name``, every parameter refitted on train from its values in ``raw``."""
+        say(f"backward pass: refitting {raw['effect'].name} without {name}")
+        effect, x = point_without(raw, name)
+        return refit_candidate(base, effect, train, holdout, x, seed, opt)
 
     swapped = (SwappedSplit(base, train, holdout, baseline_fit.x, fs, k, opt,
                             np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(9,))), backend=backend)
                if opt.swapped_split else None)
     ladder = climb([(r, score(r)) for r in raws], fit_next, score, resampler, base_sim, base_gap, floor_gap, opt,
                    refloor=lambda fits: float(np.mean(floors_with(raws + fits)[0])), swapped=swapped,
-                   without_added=without_added)
+                   without=without, refit=refit)
     # every number against the final noise floor (the best-fitting set shows the most of the sensor noise)
     if ladder.rungs:
         floors, noise_psd, seat_noise = floors_with(raws + [r.raw for r in ladder.rungs])
@@ -239,18 +238,42 @@ def _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend
     return report
 
 
+def point_without(raw, name):
+    """(``raw``'s set without its member ``name``, its fit's point (search coordinates) without that
+    member's parameters): the set below it, or any member taken out, at the fit's other values."""
+    effect, keep = set_without(raw["effect"], name)
+    x = raw["fit"].x
+    nb = len(x) - raw["effect"].n_params
+    return effect, np.concatenate([x[:nb], x[nb:][keep]])
+
+
+def gap_without(raw, name, holdout, k) -> float:
+    """Holdout gap [-] of ``raw``'s fit with its member ``name`` taken out, the others at ``raw``'s
+    values (``k``: the start-up samples the gap skips): what the fit keeps without that member (the
+    ladder's own-gain check and backward pass)."""
+    effect, x = point_without(raw, name)
+    p = raw["problem"]
+    problem = EffectProblem(p.baseline, effect, tuple(holdout), p.skip_s, dict(p.fixed_baseline))
+    sims = [s["seat_acc"][0] for s in problem.simulate(x[None, :])]
+    if not all(np.all(np.isfinite(a)) for a in sims):
+        return math.inf     # the rest cannot even be simulated there: the member is needed (as score_candidate)
+    return float(np.mean([gap(a, rec.seat_acc, k) for a, rec in zip(sims, holdout)]))
+
+
 def pair_to_separate(ladder):
     """The two fitted candidates a test should tell apart: the first rung with an ambiguity (its pick
-    and the first candidate tied with it), else rung 1's pick and its best rival. Each as (name,
+    and its nearest tie, at its own place first), else rung 1's pick and its best rival. Each as (name,
     candidate, baseline (1, 8) SI, effect (1, n) SI)."""
     rungs = ladder.rungs
     if not rungs:
         return None
-    rung = next((r for r in rungs if r.ambiguous_with), rungs[0])
+    rung = next((r for r in rungs if r.ambiguous_with or r.ambiguous_places), rungs[0])
     rivals = [p for p in rung.pool if p[0] != rung.added]
     if not rivals:
         return None
-    rival = next((p for p in rivals if p[0] == rung.ambiguous_with[0]), None) if rung.ambiguous_with else None
+    # the nearest tie: at the pick's own place first, else the best tied candidate elsewhere
+    tie = rung.ambiguous_with[0] if rung.ambiguous_with else (rung.ambiguous_places[0][1] if rung.ambiguous_places else None)
+    rival = next((p for p in rivals if p[0] == tie), None) if tie else None
     rival = rival or min(rivals, key=lambda p: p[2].holdout_gap)
 
     def model(name, raw):

@@ -11,8 +11,12 @@
 - ``unexplained`` when no ladder gets there; the ladder that was climbed is still reported.
 
 ``effect`` is the first rung (the one-effect verdict of earlier versions), ``effects`` the ladder
-in the order added; ``ambiguous_with`` the candidates the bootstrap cannot tell apart from the first
-rung (each rung lists its own).
+in the order added (after the ladder's backward pass); ``ambiguous_with`` the candidates the
+bootstrap cannot tell apart from the first rung AT ITS PLACE (``Effect.place``; until issue 31, at
+any place), ``ambiguous_places`` the other places with a candidate tied with it ({place, effect,
+gap}: the best tied name there), each rung listing its own; ``dropped`` the members the backward
+pass took out ({effect, own_gain_floors}: what taking it out of the final set raised the holdout
+gap by, in noise floors).
 """
 from __future__ import annotations
 
@@ -26,8 +30,9 @@ from .phrases import ladder_sentence, none_sentence, unexplained_sentence
 def ladder_entries(climb, base_gap, floor_gap, swap_floor=None) -> list:
     """One dict per rung: effect, shrink_pct (of the gap the rung started from), cumulative_shrink_pct
     and excess_shrink_pct (against the baseline), gap_before, gap_after [-], share_of_left_pct,
-    parameters of the added effect at that rung's fit, ambiguous_with, confidence, improvement
-    interval, and ``swapped_split`` (train and holdout in each other's roles: the rung's gain on the
+    parameters of the added effect at that rung's fit, its place, ambiguous_with (tied candidates at
+    that place), ambiguous_places (the other places with a tied candidate: place, its best tied
+    effect and gap [-]), confidence, improvement interval, and ``swapped_split`` (train and holdout in each other's roles: the rung's gain on the
     train records [-], its interval, the same in the train records' noise floors ``swap_floor``, the
     confidence there, the added effect's parameters fitted there and the train gap of each checked
     candidate)."""
@@ -42,7 +47,8 @@ def ladder_entries(climb, base_gap, floor_gap, swap_floor=None) -> list:
                     "cumulative_shrink_pct": 100.0 * (1.0 - r.gap_after / base_gap),
                     "excess_shrink_pct": 100.0 * (base_gap - r.gap_after) / excess if excess > 0 else 0.0,
                     "share_of_left_pct": r.share_of_left_pct, "parameters": params,
-                    "ambiguous_with": list(r.ambiguous_with), "confidence": r.confidence,
+                    "place": r.place, "ambiguous_with": list(r.ambiguous_with),
+                    "ambiguous_places": _places(r.ambiguous_places), "confidence": r.confidence,
                     "improvement_interval": list(r.improvement_interval),
                     "per_record_gap": {k: v["gap"] for k, v in res.per_record.items()}})
         if r.swapped is not None:
@@ -57,17 +63,24 @@ def ladder_entries(climb, base_gap, floor_gap, swap_floor=None) -> list:
     return out
 
 
+def _places(places) -> list:
+    """A rung's ``ambiguous_places`` as JSON: [{place, effect, gap}]."""
+    return [{"place": p, "effect": n, "gap": g} for p, n, g in places]
+
+
 def decide(results, climb, base_gap, floor_gap, opt: DiagnosisOptions, swap_floor=None) -> dict:
-    """The verdict dict (effect, effects, ambiguous_with, confidence, shrink_pct, excess_shrink_pct,
+    """The verdict dict (effect, effects, ambiguous_with, ambiguous_places, dropped, confidence, shrink_pct, excess_shrink_pct,
     gap_over_noise, left_over_noise (the last rung's gap over the noise floor), runner_up, stop, summary) from the one-candidate results, the ladder and the
     baseline's holdout gap and noise floor [-]."""
     ratio = base_gap / floor_gap if floor_gap > 0 else math.inf
     excess = base_gap - floor_gap
     ranked = sorted(results, key=lambda c: c.holdout_gap)
     runner = ranked[0] if ranked else None
-    common = {"gap_over_noise": ratio, "stop": climb.stop if climb else ""}
+    dropped = [{"effect": n, "own_gain_floors": g} for n, g in (climb.dropped if climb else ())]
+    common = {"gap_over_noise": ratio, "stop": climb.stop if climb else "", "dropped": dropped}
     if ratio <= opt.none_ratio:
-        return {"effect": "none", "effects": [], "ambiguous_with": [], "confidence": None, "shrink_pct": 0.0,
+        return {"effect": "none", "effects": [], "ambiguous_with": [], "ambiguous_places": [], "confidence": None,
+                "shrink_pct": 0.0,
                 "excess_shrink_pct": 0.0, "runner_up": runner.effect if runner else None, **common,
                 "summary": none_sentence(base_gap, floor_gap, ratio, opt)}
     ladder = ladder_entries(climb, base_gap, floor_gap, swap_floor)
@@ -76,7 +89,8 @@ def decide(results, climb, base_gap, floor_gap, opt: DiagnosisOptions, swap_floo
     if last is not None:        # what the set leaves, in noise floors (at most none_ratio: explained to the noise)
         common["left_over_noise"] = last.gap_after / floor_gap if floor_gap > 0 else math.inf
     if last is None or total < opt.min_excess_shrink:
-        return {"effect": "unexplained", "effects": ladder, "ambiguous_with": [], "confidence": None,
+        return {"effect": "unexplained", "effects": ladder, "ambiguous_with": [], "ambiguous_places": [],
+                "confidence": None,
                 "shrink_pct": 100.0 * (1.0 - last.gap_after / base_gap) if last else (runner.shrink_pct if runner else 0.0),
                 "excess_shrink_pct": 100.0 * total if last else (runner.excess_shrink_pct if runner else 0.0),
                 "runner_up": runner.effect if runner else None, **common,
@@ -84,10 +98,11 @@ def decide(results, climb, base_gap, floor_gap, opt: DiagnosisOptions, swap_floo
     first = climb.rungs[0]
     others = [c for c in ranked if c.effect != first.result.effect]
     return {"effect": first.added, "effects": ladder, "ambiguous_with": list(first.ambiguous_with),
+            "ambiguous_places": _places(first.ambiguous_places),
             "confidence": min(r.confidence for r in climb.rungs),
             "confidence_swapped": (min(r.swapped["confidence"] for r in climb.rungs)
                                    if all(r.swapped is not None for r in climb.rungs) else None),
             "shrink_pct": 100.0 * (1.0 - last.gap_after / base_gap), "excess_shrink_pct": 100.0 * total,
             "runner_up": others[0].effect if others else None,
             "set_parameters": last.result.params, **common,
-            "summary": ladder_sentence(ladder, base_gap, floor_gap, last.result, climb.stop, opt)}
+            "summary": ladder_sentence(ladder, base_gap, floor_gap, last.result, climb.stop, opt, dropped=dropped)}
