@@ -20,7 +20,7 @@ records of 40 s, a compound) measures where the time goes.
 
 Scores per case: ``exact`` (the named set equals the expected library names), ``acceptable`` (each
 truth element covered by one name from its acceptable set, no other name), ``truth among ambiguous``
-(the named set plus every ``ambiguous_with`` covers every element). The confusion of effect sets
+(the named set plus every ``ambiguous_with`` and ``ambiguous_places`` name covers every element). The confusion of effect sets
 (``render_independent.confusion``): per truth element, what the verdict named for it, and the names
 no truth element allows.
 
@@ -217,11 +217,18 @@ def score(expected, acceptable: dict, verdict_effect: str, ladder: list) -> dict
         exact = named == set(expected) if expected else verdict_effect == "unexplained"
         acceptable_ok = (all(n in allowed for n in named) and all(named & ok for ok in nameable)
                          and len(named) <= len(elements) and (bool(named) or not nameable or tolerate_unexplained))
-    among = named | {n for e in ladder for n in e["ambiguous_with"]} if explained else set()
+    # ties at the pick's place (ambiguous_with) and the best tie at each other place (ambiguous_places)
+    among = named | {n for e in ladder for n in _tied_names(e)} if explained else set()
     # named, with the truth among the names and their ambiguities, and no name the truth does not allow
     truth_among = bool(nameable) and all(among & ok for ok in nameable) and named <= allowed
     return {"named": sorted(named), "exact": bool(exact), "acceptable": bool(acceptable_ok),
-            "truth_among_ambiguous": bool(truth_among), "ambiguous": any(e["ambiguous_with"] for e in ladder)}
+            "truth_among_ambiguous": bool(truth_among), "ambiguous": any(_tied_names(e) for e in ladder)}
+
+
+def _tied_names(rung: dict) -> list:
+    """A rung's tied names: those at its place and the best one at each other place (results written
+    before the ties were split by place have ``ambiguous_with`` alone)."""
+    return list(rung["ambiguous_with"]) + [a["effect"] for a in rung.get("ambiguous_places", ())]
 
 
 def run_proposal(case, rep) -> dict | None:
@@ -256,7 +263,8 @@ def run_case(spec) -> dict:
     acceptable = {k: sorted(x) for k, x in case.acceptable.items()}
     res = {"group": spec["group"], "case": case.name, "seed": spec["seed"], "baseline": case.baseline,
            "expected": sorted(case.expected), "acceptable_names": acceptable, "verdict": v["effect"],
-           "ladder": [{k: e[k] for k in ("effect", "gap_after", "share_of_left_pct", "ambiguous_with", "confidence")}
+           "ladder": [{k: e[k] for k in ("effect", "gap_after", "share_of_left_pct", "ambiguous_with", "ambiguous_places",
+                                         "confidence")}
                       for e in v["effects"]],
            "stop": v["stop"], "excess_shrink_pct": v["excess_shrink_pct"],
            "gap_over_noise": rep.baseline["gap_over_noise"], "baseline_gap": rep.baseline["holdout_gap"],

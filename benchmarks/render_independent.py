@@ -19,6 +19,7 @@ def _names(r) -> str:
     parts = []
     for e in r["ladder"]:
         amb = f" ~ {', '.join(e['ambiguous_with'])}" if e["ambiguous_with"] else ""
+        amb += "".join(f" (or the {a['place']}: {a['effect']})" for a in e.get("ambiguous_places", ()))
         parts.append(f"`{e['effect']}`{amb}")
     return " + ".join(parts)
 

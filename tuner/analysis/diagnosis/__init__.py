@@ -24,8 +24,10 @@
 4. **Several at once** (``ladder.py``). Forward selection: the best candidate, then every candidate
    refitted jointly on top of the set so far (``tuner.effects.sets.EffectSet``: one composed kernel),
    while the next rung lowers the holdout gap beyond the block bootstrap's spread (``resample.py``)
-   and what is left is above the noise; ties the bootstrap cannot split are reported as
-   ``ambiguous_with``, with a confidence. And (``split.py``; ``swapped_split=0`` turns it off) each rung
+   and what is left is above the noise; each rung takes the largest gain, and ties the bootstrap
+   cannot split are reported by place (``ambiguous_with``: at the pick's place; ``ambiguous_places``:
+   elsewhere), with a confidence. Then a backward pass takes out a member that the later ones made
+   redundant (its own gain in the final set below a rung's) and refits the rest. And (``split.py``; ``swapped_split=0`` turns it off) each rung
    re-checked with train and holdout in each other's roles, and ties where the splits disagree.
 5. **How far.** Holdout gap before and after each rung, in percent, per record, per band and
    overall; and the error of the ISO 2631-1 Wk weighted RMS of the seat acceleration, per record.

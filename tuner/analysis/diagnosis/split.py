@@ -10,8 +10,8 @@ On by default; off with ``DiagnosisOptions(swapped_split=0)`` (``tuner diagnose 
 It was opt-in for its time until the diagnosis fitted with one BLAS thread (below). What it changes
 (``ladder.climb``):
 
-- a candidate the holdout ranks below the best is still reported with it (``ambiguous_with``; the
-  holdout's pick stands) when, on the swapped split, it is better beyond the spread: the splits order
+- a candidate the holdout ranks below the best is still reported with it (``ambiguous_with`` at the
+  pick's place, ``ambiguous_places`` elsewhere; the holdout's pick stands) when, on the swapped split, it is better beyond the spread: the splits order
   them oppositely. Not when the swapped split merely cannot order them: the train records
   may not reach where an effect acts (a first version tied on that, and the compound tests' end
   stop + stiction case then named stiction, 19 % of the gap, before the stop, 81 %);
