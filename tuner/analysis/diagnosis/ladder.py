@@ -81,7 +81,7 @@ PARSIMONY_SHARE = 0.05
 @dataclass(frozen=True)
 class Rung:
     added: str                    # the effect or fault this rung adds
-    raw: dict                     # fit_candidate's answer for the set up to this rung
+    raw: dict                     # fit_candidate's answer for the set up to this rung (refit_candidate's after a drop)
     result: object                # its CandidateResult (effect = the set's name)
     gap_before: float             # holdout gap [-] of the set without it (the baseline for rung 1)
     share_of_left_pct: float      # 100 (gap_before - gap_after) / (gap_before - noise floor)
