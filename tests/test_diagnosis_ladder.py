@@ -242,3 +242,35 @@ def test_the_gap_without_a_member_simulates_the_others_at_the_fits_values():
     assert gap_without(raw, "gain_error", no_stop, k) > 1e-4          # the stop matters on these records
     whole = seat_of(problem.effect, x)
     assert np.allclose(whole, 1.05 * bare_stop)                        # the set is the stop read with the gain
+
+
+def test_a_set_refitted_without_a_member_recovers_the_truth():
+    """The backward pass's refit (candidates.refit_candidate from run.point_without): records of the
+    seat with an end stop and no fault (library equations, seed 71); a set end_stop + gain_error at a
+    point with the stop's clearance 1/3 short and a 2 % gain error; the fault taken out and the rest
+    refitted from there finds the truth's clearance and leaves a tenth of the gap it started from."""
+    from test_diagnosis_compound import make_records
+    from tuner.analysis.diagnosis.candidates import refit_candidate
+    from tuner.analysis.diagnosis.run import gap_without, point_without
+    from tuner.effects import get_baseline
+    from tuner.effects.problem import EffectProblem
+    train, holdout, truth, _ = make_records(("end_stop",), 0.5, 71, duration_s=10.0)
+    seat, stop, gain = get_baseline("seat"), get_effect("end_stop"), FAULTS["gain_error"]
+    problem = EffectProblem(seat, EffectSet((stop, gain)), tuple(train), 1.0)
+    coords = {c.name: (i, c) for i, c in enumerate(problem.coordinates)}
+    x = problem.x0.copy()
+    true_gap_m = float(truth["end_stop"][0, 0])
+    for name, si in (("seat_gain_error", 0.02), ("gap_m", true_gap_m * 2 / 3)):
+        i, c = coords[name]
+        x[i] = float(c.to_search(si))
+    raw = {"effect": problem.effect, "fit": SimpleNamespace(x=x), "problem": problem}
+    effect, start = point_without(raw, "gain_error")
+    assert effect is stop and start.size == x.size - 1
+    opt = DiagnosisOptions()
+    refit = refit_candidate(seat, effect, train, holdout, start, 5, opt)
+    assert abs(refit["fit"].effect["gap_m"] / true_gap_m - 1.0) < 0.05
+    k = int(opt.skip_s * holdout[0].fs_hz)
+    before = gap_without(raw, "gain_error", holdout, k)
+    after = float(np.mean([np.sum((a[k:] - r.seat_acc[k:]) ** 2) / np.sum((r.seat_acc[k:] - r.seat_acc[k:].mean()) ** 2)
+                           for a, r in zip(refit["sims"], holdout)]))
+    assert after < 0.1 * before
