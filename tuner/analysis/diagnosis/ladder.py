@@ -180,17 +180,18 @@ def _swapped_rung(swapped, level_name, level_raw, pick, checked) -> dict:
             "gaps": {added_member(models[n]["effect"]).name: swapped.gap(n) for n in rows}}
 
 
-def band_gaps(sims, holdout, fs, k, bands, opt: DiagnosisOptions) -> np.ndarray:
+def band_gaps(sims, holdout, fs, k, bands, opt: DiagnosisOptions, residual_psds=None) -> np.ndarray:
     """Per one-third-octave band: the residual power of ``sims`` over the measured variance [-],
     averaged over the holdout records (the bands of the gap metric, which they sum to within the
-    power outside the bands)."""
+    power outside the bands). ``residual_psds``: per record (f [Hz], residual PSD), when already
+    computed (``features.SpectraCache``)."""
     from ...signals.spectra import welch_psd
     from .signals import band_means, segment_s
     out = np.zeros(len(bands.centre_hz))
-    for rec, a in zip(holdout, sims):
+    for i, (rec, a) in enumerate(zip(holdout, sims)):
         meas = rec.seat_acc[k:]
         seg = segment_s(meas.size, fs, opt)
-        f, p = welch_psd(a[k:] - meas, fs, segment_s=seg)
+        f, p = residual_psds[i] if residual_psds is not None else welch_psd(a[k:] - meas, fs, segment_s=seg)
         _, powers = band_means(f, p, bands)
         out += np.nan_to_num(powers) / float(np.mean((meas - meas.mean()) ** 2))
     return out / len(holdout)

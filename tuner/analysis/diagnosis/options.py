@@ -49,8 +49,23 @@ class DiagnosisOptions:
     bands_fs_divisor: float = option(2.5, Interval(2.0, None, "left"), "-",
                                      "bands stop at fs / this: clear of the anti-alias roll-off")
     noise_band_lo_hz: float = option(10.0, _POSITIVE, "Hz",
-                                     "sensor noise density from bands above this, where a fitted model leaves "
-                                     "white noise")
+                                     "base accelerometer's and travel sensor's noise density: the lowest band PSD "
+                                     "above this, where the seat's dynamics leave the sensor noise (the seat "
+                                     "channel's noise is estimated per band: noise.py)")
+    noise_window_s: float = option(0.25, _POSITIVE, "s",
+                                   "windows of the residual's running power; the noise power is at most its median "
+                                   "where the seat is quiet (noise.py): an end stop acts in bursts of about 0.1 s at "
+                                   "the travel peaks")
+    noise_quiet_share: float = option(0.25, Interval(0.0, 1.0, "right"), "-",
+                                      "share of the windows, those where the simulated seat moves least, whose "
+                                      "median residual power bounds the noise power: sensor noise is the same there, "
+                                      "a missing stop or knee is not (withheld end stop: ratio 30 with a quarter, "
+                                      "11.5 with all windows; exact-model records 1.04-1.10 either way)")
+    recorded_rolloff_db: float = option(15.0, _POSITIVE, "dB",
+                                        "a fall of the measured seat PSD by more than this from one one-third-octave "
+                                        "band to the next marks a recorder's low-pass (a 4th-order Butterworth at "
+                                        "40 Hz, zero phase: 20-27 dB; the seat's own roll-off, at most 8.4 dB in the "
+                                        "test records): above it the residual is no misfit (noise.py)")
     # where: regimes and events
     travel_lowpass_hz: float = option(20.0, _POSITIVE, "Hz",
                                       "measured travel low-passed before binning: its noise would smear the bins")

@@ -85,12 +85,18 @@ def _psd_figure(plt, report, data):
     fig, axes = plt.subplots(len(holdout), 1, figsize=(8, 3.2 * len(holdout)), squeeze=False)
     for i, (ax, rec) in enumerate(zip(axes[:, 0], holdout)):
         seg = segment_s(rec.seat_acc.size - k, fs, opt)
-        f, pm = welch_psd(rec.seat_acc[k:], fs, segment_s=seg)
-        _, pb = welch_psd(data["baseline_sim"][i][k:] - rec.seat_acc[k:], fs, segment_s=seg)
+        feat, cache = (data["features"][i], data["spectra"]) if data.get("features") else (None, None)
+        if feat is not None:                # the diagnosis's own spectra (features.py), not computed again
+            f, pm = feat.f_hz, feat.seat_psd
+            pb = cache.get("baseline", i, feat, data["baseline_sim"][i]).residual_psd
+        else:
+            f, pm = welch_psd(rec.seat_acc[k:], fs, segment_s=seg)
+            _, pb = welch_psd(data["baseline_sim"][i][k:] - rec.seat_acc[k:], fs, segment_s=seg)
         ax.loglog(f[1:], pm[1:], color="k", lw=1.2, label="measured seat acceleration")
         ax.loglog(f[1:], pb[1:], color="tab:red", lw=1, label=f"residual, baseline {report.model}")
         if best_sims is not None:
-            _, pc = welch_psd(best_sims[i][k:] - rec.seat_acc[k:], fs, segment_s=seg)
+            pc = (cache.get(best.effect, i, feat, best_sims[i]).residual_psd if feat is not None
+                  else welch_psd(best_sims[i][k:] - rec.seat_acc[k:], fs, segment_s=seg)[1])
             tag = "" if best.effect == report.verdict["effect"] else " (best candidate)"
             ax.loglog(f[1:], pc[1:], color="tab:blue", lw=1, label=f"residual, + {best.effect}{tag}")
         ax.loglog(f[1:], data["noise_psd"][i](f[1:]), color="0.5", ls="--", lw=1, label="noise floor (estimated)")

@@ -17,6 +17,7 @@ from ...errors import TunerInputError
 from ...parallel import SerialBackend, make_backend, single_blas_thread
 from .candidates import fit_candidate, score_candidate
 from .coverage import travel_coverage
+from .features import SpectraCache, record_features
 from .ladder import band_gaps, climb
 from .propose import propose_test
 from .resample import BlockResampler
@@ -125,24 +126,28 @@ def _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend
     base_travel = [s["travel"][0] for s in sims]
     record_gaps = [float(gap(a, r.seat_acc, k)) for a, r in zip(base_sim, holdout)]
     base_gap = float(np.mean(record_gaps))
+    # each holdout record's measured features once (features.py); each model's spectra once (by name)
+    bands = band_table(fs, opt)
+    feats = [record_features(r, fs, k, opt, bands) for r in holdout]
+    spectra = SpectraCache()
 
-    # 3. which: each candidate re-identified on train (run before "where": the noise floor uses them)
+    # 3. which: each candidate re-identified on train
     def run_one(effect):
         say(f"fitting candidate {effect.name} on train")
         return fit_candidate(base, effect, train, holdout, baseline_fit, _seed_key(effect), seed, opt)
 
     raws = backend.map(run_one, cands)
 
-    full, eff = problem.to_si(baseline_fit.x[None, :])
-
     def floors_with(fits):
-        """Noise floors (one seeded base-noise draw, the same for every call) with ``fits``' holdout sims."""
-        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(2,)))
-        return noise_floors(holdout, base_sim, fits, full, eff, fs, k, rng, opt, baseline=base)
+        """Noise floors from the baseline's and ``fits``' holdout sims (noise.py), never from every
+        candidate tried: before the ladder the baseline's alone, while climbing with the rungs' sets up
+        to there, after it with the verdict's own set (the ladder's last), so the floor is a property of
+        the data and of the models the verdict stands on, not of how many candidates the search tried."""
+        return noise_floors(feats, {"baseline": base_sim} | {f["effect"].name: f["sims"] for f in fits}, opt, spectra)
 
-    floors, noise_psd, seat_noise = floors_with(raws)
+    floors, noise_psd, seat_noise = floors_with([])
     floor_gap = float(np.mean(floors))
-    meas_wrms = {r.name: wrms(r.seat_acc, fs) for r in holdout}
+    meas_wrms = {f.name: f.wrms_m_s2 for f in feats}
     base_wrms = {r.name: wrms(a, fs) for r, a in zip(holdout, base_sim)}
 
     def score(raw):          # against the noise floor of the moment (it is re-estimated after the ladder)
@@ -171,11 +176,11 @@ def _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend
                             np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(9,))), backend=backend)
                if opt.swapped_split else None)
     ladder = climb([(r, score(r)) for r in raws], fit_next, score, resampler, base_sim, base_gap, floor_gap, opt,
-                   refloor=lambda fits: float(np.mean(floors_with(raws + fits)[0])), swapped=swapped,
+                   refloor=lambda fits: float(np.mean(floors_with(fits)[0])), swapped=swapped,
                    without_added=without_added)
-    # every number against the final noise floor (the best-fitting set shows the most of the sensor noise)
+    # every number against the final noise floor: the baseline's and the verdict's own set's
     if ladder.rungs:
-        floors, noise_psd, seat_noise = floors_with(raws + [r.raw for r in ladder.rungs])
+        floors, noise_psd, seat_noise = floors_with([ladder.rungs[-1].raw])
         floor_gap = float(np.mean(floors))
     results = [score(r) for r in raws]
     ladder.rungs = [replace(r, result=score(r.raw)) for r in ladder.rungs]
@@ -185,20 +190,23 @@ def _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend
     # the force residual is 001's equation error: only for baselines in its parameters
     force_params = baseline_fit.baseline if base.names == SEAT_KERNEL_NAMES else None
     where = locate(holdout, base_sim, floors, noise_psd, fs, k, base_travel, opt, params=force_params,
-                   seat_noise=seat_noise, rng=np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(3,))))
+                   seat_noise=seat_noise, rng=np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(3,))),
+                   features=feats, spectra=[spectra.get("baseline", i, f, a) for i, (f, a) in enumerate(zip(feats, base_sim))])
     force_signals = where.pop("_force_signals")
 
     # 5. the verdict, the ladder's numbers per band, the separating test
-    swap_floor = (swapped.noise_floor(np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(10,))))
-                  if ladder.rungs and swapped is not None else None)
+    swap_floor = (swapped.noise_floor(ladder.rungs[-1].result.effect) if ladder.rungs and swapped is not None else None)
     verdict = decide(results, ladder, base_gap, floor_gap, opt, swap_floor=swap_floor)
     verdict["travel_coverage"] = travel_coverage(train, holdout, fs, k, opt)
     if verdict["effect"] == "unexplained" and verdict["travel_coverage"]["sentence"]:   # a reason it may be
         verdict["summary"] += " " + verdict["travel_coverage"]["sentence"]
-    bands = band_table(fs, opt)
+    def residual_psds(name, sims):
+        return [(f.f_hz, spectra.get(name, i, f, a).residual_psd) for i, (f, a) in enumerate(zip(feats, sims))]
     for entry, rung in zip(verdict["effects"], ladder.rungs):
-        entry["per_band_gap"] = dict(zip(map(float, bands.centre_hz), band_gaps(rung.raw["sims"], holdout, fs, k, bands, opt)))
-    verdict["baseline_per_band_gap"] = dict(zip(map(float, bands.centre_hz), band_gaps(base_sim, holdout, fs, k, bands, opt)))
+        entry["per_band_gap"] = dict(zip(map(float, bands.centre_hz), band_gaps(
+            rung.raw["sims"], holdout, fs, k, bands, opt, residual_psds=residual_psds(rung.result.effect, rung.raw["sims"]))))
+    verdict["baseline_per_band_gap"] = dict(zip(map(float, bands.centre_hz), band_gaps(
+        base_sim, holdout, fs, k, bands, opt, residual_psds=residual_psds("baseline", base_sim))))
     proposal = None
     if verdict["effect"] != "none":
         pair = pair_to_separate(ladder)
@@ -227,7 +235,7 @@ def _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend
                 "n_starts": opt.n_starts, "none_ratio": opt.none_ratio, "min_excess_shrink": opt.min_excess_shrink,
                 "max_effects": opt.max_effects, "train": [r.name for r in train],
                 "holdout": [r.name for r in holdout], "wrms_weighting": "ISO 2631-1 Wk"}
-    plot_data = {"fs": fs, "k": k, "holdout": holdout, "baseline_sim": base_sim, "noise_psd": noise_psd,
+    plot_data = {"fs": fs, "k": k, "holdout": holdout, "features": feats, "spectra": spectra, "baseline_sim": base_sim, "noise_psd": noise_psd,
                  "best": best, "base": base, "force": force_signals,
                  "best_sims": raw_of[best.effect]["sims"] if best is not None else None,
                  "proposal": proposal, "ladder": ladder}

@@ -1,11 +1,12 @@
-"""Signal helpers of the diagnosis: the gap metric, band tables and means, noise densities, filters."""
+"""Signal helpers of the diagnosis: the gap metric, band tables and means, the base and travel sensors' noise
+density, filters."""
 from __future__ import annotations
 
 import math
 
 import numpy as np
 
-from ...signals.spectra import third_octave_bands, welch_psd
+from ...signals.spectra import third_octave_bands
 from ...signals.weighting import weighted_rms
 from .options import DiagnosisOptions
 
@@ -51,13 +52,6 @@ def noise_density(psd_f, psd, bands, opt: DiagnosisOptions):
     return float(np.min(means[sel])) if sel.any() else float(np.nanmin(means))
 
 
-def seat_noise_density(a_sim, rec, fs, k, bands, opt: DiagnosisOptions) -> float:
-    """Lowest band PSD [(m/s^2)^2/Hz] of a model's holdout residual over bands >= opt.noise_band_lo_hz."""
-    seg = segment_s(rec.seat_acc.size - k, fs, opt)
-    f, p = welch_psd(a_sim[k:] - rec.seat_acc[k:], fs, segment_s=seg)
-    return noise_density(f, p, bands, opt)
-
-
 def lowpass(x, fs, f_hz):
     """Zero-phase 4th-order Butterworth low-pass at ``f_hz``; unchanged when f_hz is near Nyquist."""
     from scipy.signal import butter, sosfiltfilt
@@ -65,15 +59,6 @@ def lowpass(x, fs, f_hz):
         return np.asarray(x, dtype=float)
     sos = butter(4, f_hz, fs=fs, output="sos")
     return sosfiltfilt(sos, x)
-
-
-def coherence_bands(a, b, fs, bands, seg_s):
-    """Magnitude-squared coherence of ``a`` and ``b`` [-], averaged in each band."""
-    from scipy.signal import coherence
-    nper = int(round(seg_s * fs))
-    f, c = coherence(a, b, fs=fs, nperseg=nper, noverlap=nper // 2)
-    means, _ = band_means(f, c, bands)
-    return means
 
 
 def wrms(a, fs):

@@ -46,6 +46,7 @@ import numpy as np
 from ...effects import NONE
 from ...effects.problem import EffectProblem, fit
 from ...parallel import SerialBackend, single_blas_thread
+from .features import SpectraCache, record_features
 from .noise import noise_floors
 from .options import DiagnosisOptions
 from .resample import BlockResampler
@@ -89,14 +90,13 @@ class SwappedSplit:
         """Train-record gap [-] of a checked model."""
         return float(np.mean([gap(a, r.seat_acc, self.k) for a, r in zip(self._sims[name], self.train)]))
 
-    def noise_floor(self, rng: np.random.Generator) -> float:
-        """The train records' noise floor [-] (``noise.noise_floors`` with every checked model)."""
-        problem, polished = self._fits["baseline"]
-        full, eff = problem.to_si(polished.x[None, :])
-        others = [{"sims": s} for n, s in self._sims.items() if n != "baseline"]
-        floors = noise_floors(self.train, self._sims["baseline"], others, full, eff, self.fs, self.k, rng, self.opt,
-                              baseline=problem.baseline)[0]
-        return float(np.mean(floors))
+    def noise_floor(self, verdict_set: str | None = None) -> float:
+        """The train records' noise floor [-] (``noise.noise_floors``) from the polished baseline and the
+        verdict's own set ``verdict_set`` (a checked model's name; skipped when it was not checked), as
+        the holdout's floor is made: not from every model checked."""
+        feats = [record_features(r, self.fs, self.k, self.opt) for r in self.train]
+        models = {n: self._sims[n] for n in ("baseline", verdict_set) if n in self._sims}
+        return float(np.mean(noise_floors(feats, models, self.opt, SpectraCache())[0]))
 
 
 def polish_swapped(problem, x, train, holdout, tol, max_iterations):

@@ -14,21 +14,24 @@ import math
 
 import numpy as np
 
-from ...signals.spectra import welch_psd
+from .features import model_spectra, record_features
 from .force import force_residual
 from .options import DiagnosisOptions
 from .phrases import where_summary
 from .regimes import add_force_bins, regimes
-from .signals import band_means, band_table, coherence_bands, lowpass, noise_density, segment_s
+from .signals import band_means, band_table
 
 
 def locate(holdout, sims, floors, noise_psd, fs, k, sim_travel, opt: DiagnosisOptions, params=None,
-           seat_noise=None, rng=None) -> dict:
+           seat_noise=None, rng=None, features=None, spectra=None) -> dict:
     """Bands, regimes and events of the baseline's holdout residual. With ``params`` (the fitted
     baseline, SI) and measured travel, the regimes also carry the force residual. The dict's
-    ``_force_signals`` entry holds the force signals for the plots (pop it before reporting)."""
+    ``_force_signals`` entry holds the force signals for the plots (pop it before reporting).
+    ``features``, ``spectra``: per record its ``features.RecordFeatures`` and the baseline's
+    ``features.ModelSpectra`` (computed here when not given)."""
     bands = band_table(fs, opt)
-    seg = segment_s(holdout[0].seat_acc.size - k, fs, opt)
+    features = features or [record_features(r, fs, k, opt, bands) for r in holdout]
+    spectra = spectra or [model_spectra(f, a) for f, a in zip(features, sims)]
     P_res = np.zeros(len(bands))
     P_meas = np.zeros(len(bands))
     P_sim = np.zeros(len(bands))
@@ -39,24 +42,22 @@ def locate(holdout, sims, floors, noise_psd, fs, k, sim_travel, opt: DiagnosisOp
     travel_source = "measured"
     force = {"x": [], "v": [], "r": [], "x0": [], "v0": [], "r0": []}
     use_force = params is not None and all(r.travel is not None for r in holdout)
-    for i, (rec, sim, nd, st) in enumerate(zip(holdout, sims, noise_psd, sim_travel)):
+    for i, (rec, sim, nd, st, feat, ms) in enumerate(zip(holdout, sims, noise_psd, sim_travel, features, spectra)):
         a_sim = sim[k:]
-        a_meas = rec.seat_acc[k:]
+        a_meas = feat.seat
         res = a_sim - a_meas
-        f, p_res = welch_psd(res, fs, segment_s=seg)
-        _, p_meas = welch_psd(a_meas, fs, segment_s=seg)
-        _, p_sim = welch_psd(a_sim, fs, segment_s=seg)
-        P_res += band_means(f, p_res, bands)[1]
-        P_meas += band_means(f, p_meas, bands)[1]
-        P_sim += band_means(f, p_sim, bands)[1]
+        f = feat.f_hz
+        P_res += band_means(f, ms.residual_psd, bands)[1]
+        P_meas += feat.band_power
+        P_sim += band_means(f, ms.sim_psd, bands)[1]
         P_noise += band_means(f, nd(f), bands)[1]
-        coh += coherence_bands(a_sim, a_meas, fs, bands, seg) / len(holdout)
-        if rec.travel is not None:
-            trav = lowpass(rec.travel, fs, opt.travel_lowpass_hz)
+        coh += band_means(f, ms.coherence, bands)[0] / len(holdout)
+        if feat.travel is not None:
+            trav, vel = feat.travel, feat.velocity
         else:
             trav = st
+            vel = np.gradient(trav) * fs
             travel_source = "simulated by the fitted baseline (the records have no travel)"
-        vel = np.gradient(trav) * fs
         res_all.append(res)
         meas_all.append(a_meas - a_meas.mean())
         travel_all.append(trav[k:])
@@ -64,8 +65,7 @@ def locate(holdout, sims, floors, noise_psd, fs, k, sim_travel, opt: DiagnosisOp
         events += _events(rec, res, trav[k:], k, fs, opt)
         if use_force:
             x, v, r_f = force_residual(rec.travel, rec.seat_acc, params, fs, opt)
-            f_t, p_t = welch_psd(rec.travel[k:], fs, segment_s=seg)
-            sigma_t = math.sqrt(noise_density(f_t, p_t, bands, opt) * fs / 2.0)
+            sigma_t = math.sqrt(feat.travel_noise_density * fs / 2.0)
             sigma_a = math.sqrt(seat_noise[i] * fs / 2.0)
             noisy_t = st + sigma_t * rng.standard_normal(st.size)
             noisy_a = sim + sigma_a * rng.standard_normal(sim.size)

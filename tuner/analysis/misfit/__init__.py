@@ -6,18 +6,23 @@
    the identified parameters, r = a_sim - a_meas after the first ``skip_s`` [m/s^2], whatever the
    problem's objective was (an RMS, PSD or transmissibility objective has no time residual of its
    own: the model is simulated on the records). Its power against the noise power estimated from
-   the data alone, by the diagnosis's own functions (``tuner.analysis.diagnosis.signals``): the seat
-   accelerometer's noise density is the lowest one-third-octave band PSD of the residual above
-   ``noise_band_lo_hz`` (10 Hz), where a fitted model leaves white sensor noise; the base
-   accelerometer's, the lowest band PSD of the measured base acceleration there, driven through the
-   identified model (one seeded realisation), as ``diagnosis.noise`` does. ratio = mean residual
+   the data alone, by the diagnosis's own estimator (``tuner.analysis.diagnosis.noise``): per
+   frequency, the part of the measured seat acceleration not coherent with the identified model's
+   (sensor noise of any colour; the base accelerometer's reaches the residual through the model and is
+   in it too), the residual itself above a recorder's low-pass (nothing measured to fit there), and at
+   most the residual's power where the seat is quiet (a missing stop acts at the travel peaks, sensor
+   noise everywhere). The base accelerometer's share is reported beside it (its white noise of the
+   density of the base's lowest band above ``noise_band_lo_hz``, one seeded realisation driven through
+   the identified model). ratio = mean residual
    power / mean noise power [-], pooled over the analysed samples of all records, so that it is
    (residual RMS / noise RMS)^2 of the numbers reported (the diagnosis weights each record by its
    measured variance instead); every record's own ratio is reported beside.
 2. **The rule.** The model misfits when the ratio exceeds ``misfit_ratio`` = the diagnosis's
    ``none_ratio`` (2): identify and diagnose draw the line at the same multiple of the noise floor
-   (diagnose on holdout records, identify on the records it fitted). An error in the noise estimate errs towards "no misfit": any model error
-   above 10 Hz raises the floor.
+   (diagnose on holdout records, identify on the records it fitted). A misfit that acts on every cycle and
+   is not linear in the model's response can pass for noise (``diagnosis.noise``'s limits); exact-model
+   records with 0.02 m/s^2 of noise in 0.5-8 Hz, or low-pass filtered at 40 Hz, give 1.05 and 1.04 (4.98
+   and 5.03 with the white floor from above 10 Hz it replaced), the withheld end stop 22.9 (it was over 10).
 3. **Widened intervals** (``intervals.py``), only when it misfits. The naive Fisher interval takes
    sigma^2 (J^T J)^-1 with one sigma^2 for every sample: white residuals of one variance. A model
    error leaves a residual that is coloured (it follows the seat's dynamics) and larger on some

@@ -1,5 +1,7 @@
 """One record's time residual at the identified parameters and its noise floor, estimated from the
-data alone with the diagnosis's functions (``tuner.analysis.diagnosis.signals``)."""
+data alone with the diagnosis's estimator (``tuner.analysis.diagnosis.noise.record_noise``: the part of
+the measured seat incoherent with the model, per frequency, bounded by the residual's typical
+power between windows), so identify's ratio and diagnose's gap over noise mean the same."""
 from __future__ import annotations
 
 import math
@@ -7,9 +9,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..diagnosis.noise import noisy_base
+from ..diagnosis.features import record_features
+from ..diagnosis.noise import noisy_base, record_noise
 from ..diagnosis.options import DEFAULT_OPTIONS as DIAGNOSIS
-from ..diagnosis.signals import band_table, seat_noise_density
 
 
 @dataclass(frozen=True)
@@ -21,8 +23,9 @@ class RecordFloor:
     duration_s: float               # whole record [s]
     n_samples: int                  # analysed (after the skip)
     residual_power: float           # mean (a_sim - a_meas)^2
-    seat_noise_power: float         # seat accelerometer: lowest band density above 10 Hz x fs / 2
-    base_noise_power: float         # base accelerometer noise driven through the identified model
+    seat_noise_power: float         # the noise power less the base sensor's part beside it
+    base_noise_power: float         # base accelerometer noise driven through the identified model (at most
+                                    # the noise power: the estimate holds it, see diagnosis.noise)
     measured_variance: float        # of a_meas
 
     @property
@@ -47,12 +50,13 @@ def record_floor(problem, rec, a_sim, x, k: int, rng: np.random.Generator) -> Re
     fs = rec.fs_hz
     meas = np.asarray(rec.seat_acc, dtype=float)
     r = a_sim[k:] - meas[k:]
-    bands = band_table(fs, DIAGNOSIS)
-    n_seat = seat_noise_density(a_sim, rec, fs, k, bands, DIAGNOSIS)
-    # as the diagnosis does: one realisation of the base sensor's white noise, through the model
-    noisy = replace(rec, base_acc=noisy_base(rec, fs, k, bands, rng, DIAGNOSIS))
+    feat = record_features(rec, fs, k, DIAGNOSIS)
+    noise, _ = record_noise(feat, a_sim, DIAGNOSIS)
+    # the estimate holds the base sensor's noise too (it reaches the residual through the model); one
+    # seeded realisation of it through the model says how much of the noise power is the base's
+    noisy = replace(rec, base_acc=noisy_base(rec, feat, rng))
     pert = problem.with_records([noisy]).simulate(np.asarray(x, dtype=float)[None], outputs=("seat_acc",))[0]
     prop = pert["seat_acc"][0][k:] - a_sim[k:] if not pert["_unstable"][0] else np.zeros(r.size)
-    m = meas[k:]
+    base = min(float(np.mean(prop * prop)), noise)
     return RecordFloor(rec.name, rec.source, rec.duration_s, int(r.size), float(np.mean(r * r)),
-                       float(n_seat * fs / 2.0), float(np.mean(prop * prop)), float(np.mean((m - m.mean()) ** 2)))
+                       noise - base, base, feat.variance)

@@ -175,8 +175,8 @@ class MisfitReport:
                 out.append(f"| {name} [{unit}] | {_num(w.x[j])} | {_num(naive_lo[j])} – {_num(naive_hi[j])} | "
                            f"{_num(w.lower[j])} – {_num(w.upper[j])} | {w.factor[j]:.3g} |")
         out.append("")
-        out.append("Noise floor: the seat accelerometer's density from the lowest one-third-octave band of the "
-                   "residual above 10 Hz plus the base accelerometer's driven through the identified model (as "
-                   "`tuner diagnose` estimates it); misfit when the residual power exceeds "
+        out.append("Noise floor: the part of the measured seat acceleration not coherent with the identified "
+                   "model's, per frequency (the residual itself above a recorder's low-pass), at most the residual's "
+                   "power where the seat is quiet (as `tuner diagnose` estimates it); misfit when the residual power exceeds "
                    f"{self.options.misfit_ratio:g} x the noise power (the diagnosis's none_ratio).")
         return "\n".join(out)

@@ -1,0 +1,188 @@
+"""The noise floor estimated from the data alone (tuner.analysis.diagnosis.noise), and identify's misfit
+rule that reuses it.
+
+Oracles: signals with noise of a known PSD added (white, or band-limited to 0.5-8 Hz), so the
+estimated noise power and its spectrum are known; bursts added only where the seat moves most (a
+misfit that is not noise, whatever its coherence); a 4th-order Butterworth low-pass whose corner is
+known; and records made by the exact model (``tuner.datasets.blind``, strength 0) with coloured
+seat noise or low-pass filtered at 40 Hz, which a correct model explains down to their noise.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from scipy.signal import butter, lfilter, sosfiltfilt
+
+from tuner.analysis.diagnosis.features import record_features
+from tuner.analysis.diagnosis.noise import noise_floors, record_noise
+from tuner.analysis.diagnosis.options import DiagnosisOptions
+from tuner.analysis.misfit import MisfitOptions, misfit_check
+from tuner.io.recording import Recording
+
+from helpers import band_noise
+
+FS = 200.0
+OPT = DiagnosisOptions()
+K = 200                                      # skip_s = 1 s at 200 Hz
+
+
+def _seat(duration_s: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """(base, seat) [m/s^2]: band noise through a 1.5 Hz, 25 %-damped resonance (a seat-like signal
+    with content over the whole band, as a seat's response to a road)."""
+    base = band_noise(duration_s, 1.0, seed, band=(0.3, 60.0))
+    w, z, dt = 2 * np.pi * 1.5, 0.25, 1 / FS
+    # bilinear transform of (2 z w s + w^2) / (s^2 + 2 z w s + w^2): the seat's transmissibility shape
+    c = 2 / dt
+    b = np.array([2 * z * w * c + w * w, 2 * w * w, w * w - 2 * z * w * c])
+    a = np.array([c * c + 2 * z * w * c + w * w, 2 * w * w - 2 * c * c, c * c - 2 * z * w * c + w * w])
+    return base, lfilter(b / a[0], a / a[0], base)
+
+
+def _record(base, seat, name="r"):
+    t = np.arange(seat.size) / FS
+    return Recording(time=t, base_acc=base, seat_acc=seat, travel=None, source=f"{name}.csv", meta={})
+
+
+def test_white_noise_power_is_recovered():
+    base, seat = _seat(40.0, seed=1)
+    sigma = 0.01
+    meas = seat + sigma * np.random.default_rng(2).standard_normal(seat.size)
+    power, psd = record_noise(record_features(_record(base, meas), FS, K, OPT), seat, OPT)
+    assert power == pytest.approx(sigma ** 2, rel=0.1)
+
+
+def test_coloured_noise_is_found_in_its_own_bands():
+    # noise only in 0.5-8 Hz, where the seat's power is: a white density from above 10 Hz missed it
+    base, seat = _seat(40.0, seed=3)
+    noise = band_noise(40.0, 0.02, seed=4, band=(0.5, 8.0))
+    white = 0.002 * np.random.default_rng(5).standard_normal(seat.size)
+    feat = record_features(_record(base, seat + noise + white), FS, K, OPT)
+    power, psd = record_noise(feat, seat, OPT)
+    assert power == pytest.approx(0.02 ** 2 + 0.002 ** 2, rel=0.12)
+    inside = (feat.f_hz > 1.0) & (feat.f_hz < 7.0)
+    above = feat.f_hz > 15.0
+    known_inside = 0.02 ** 2 / 7.5 + 0.002 ** 2 / (FS / 2)       # density of the band noise + the white
+    assert np.mean(psd[inside]) == pytest.approx(known_inside, rel=0.2)
+    assert np.mean(psd[above]) == pytest.approx(0.002 ** 2 / (FS / 2), rel=0.3)
+
+
+def test_bursts_where_the_seat_moves_most_are_not_taken_for_noise():
+    # a misfit that acts only at the largest excursions (as an end stop): incoherent with the model,
+    # so the coherence alone would count it as noise; the quiet windows hold only the sensor noise
+    base, seat = _seat(40.0, seed=6)
+    sigma = 0.005
+    burst = np.where(np.abs(seat) > 2.0 * np.std(seat), 0.3 * np.sign(seat) * np.random.default_rng(7).random(seat.size), 0)
+    meas = seat + burst + sigma * np.random.default_rng(8).standard_normal(seat.size)
+    power, _ = record_noise(record_features(_record(base, meas), FS, K, OPT), seat, OPT)
+    residual = float(np.mean((seat - meas)[K:] ** 2))
+    assert residual > 20 * sigma ** 2                                   # the misfit dominates the residual
+    assert power == pytest.approx(sigma ** 2, rel=0.25)
+
+
+def test_a_recorders_low_pass_is_found_at_its_corner_and_an_open_record_has_none():
+    base, seat = _seat(40.0, seed=9)
+    meas = seat + 0.005 * np.random.default_rng(10).standard_normal(seat.size)
+    assert record_features(_record(base, meas), FS, K, OPT).recorded_hi_hz == np.inf
+    sos = butter(4, 40.0, fs=FS, output="sos")
+    feat = record_features(_record(sosfiltfilt(sos, base), sosfiltfilt(sos, meas)), FS, K, OPT)
+    # the band holding the 40 Hz corner (35.5-44.7 Hz) is the first outside
+    assert 30.0 < feat.recorded_hi_hz <= 40.0 < feat.recorded_hi_hz * 2 ** (1 / 3)
+
+
+def test_the_floor_is_the_lowest_of_the_models_given_and_refuses_none_simulable():
+    base, seat = _seat(20.0, seed=11)
+    sigma = 0.01
+    meas = seat + sigma * np.random.default_rng(12).standard_normal(seat.size)
+    feats = [record_features(_record(base, meas), FS, K, OPT)]
+    wrong = 1.3 * seat                                                  # a gain error: coherent, never noise
+    floors, _, white = noise_floors(feats, {"baseline": [wrong], "set": [seat]}, OPT)
+    assert floors[0] * feats[0].variance == pytest.approx(sigma ** 2, rel=0.1)
+    assert white[0] == pytest.approx(sigma ** 2 / (FS / 2), rel=0.1)
+    only_wrong, _, _ = noise_floors(feats, {"baseline": [wrong]}, OPT)
+    assert only_wrong[0] == pytest.approx(floors[0], rel=0.15)         # its error is coherent: not counted
+    with pytest.raises(ValueError, match="no model could be simulated"):
+        noise_floors(feats, {"baseline": [np.full(seat.size, np.nan)]}, OPT)
+
+
+# identify's misfit rule on records of the exact model -------------------------------------------------
+FREE = {"K_s1": (17.3, 8, 30, "kN/m"), "K_s3": (9355, 1800, 20000, "kN/m^3"), "C_1": (653, 300, 1600, "N s/m"),
+        "C_2": (430, 100, 1000, "N s/m"), "F_0": (12.8, 2, 30, "N")}
+
+
+def _identify(records, truth):
+    """Local least squares of the withheld-end-stop test's five parameters on ``records``, then the
+    identifiability report and the misfit check there."""
+    from tuner.analysis.identifiability import identifiability_report
+    from tuner.problems.definition import problem_from_dict
+    from tuner.runs import solve
+    free = {n: {"initial": a, "lower": lo, "upper": hi, "unit": u} for n, (a, lo, hi, u) in FREE.items()}
+    fixed = {"m": truth["m"], "C_s": truth["C_s"], "K_b1": 2 * truth["K_b"], "K_b2": 2 * truth["K_b"]}
+    prob = problem_from_dict({"problem": {"name": "exact", "kind": "identify", "model": "seat"},
+                              "objective": {"name": "time_residual"}, "parameters": {"fixed": fixed, "free": free},
+                              "solver": {"name": "local"}}, records=list(records))
+    x = solve(prob, "local", seed=0).x
+    ident = identifiability_report(prob, x)
+    return prob, x, ident, misfit_check(prob, x, ident)
+
+
+def _exact_case():
+    from tuner.datasets.blind import make_case
+    return make_case("none", 0.0, seed=0, train=("highway_65kmh", "gravel_50kmh"), holdout=(), duration_s=10.0)
+
+
+def test_identify_calls_no_misfit_on_exact_model_records_with_coloured_seat_noise():
+    # before: the white floor from above 10 Hz missed the 0.5-8 Hz noise, ratio 4.98 (misfit)
+    case = _exact_case()
+    white = [0.005 * np.sqrt(np.mean(r.seat_acc ** 2) / (1 + 0.005 ** 2)) for r in case.train]   # NoiseModel's
+    recs = [replace(r, seat_acc=r.seat_acc + band_noise(r.duration_s, 0.02, seed=100 + i, band=(0.5, 8.0)))
+            for i, r in enumerate(case.train)]
+    prob, x, ident, m = _identify(recs, case.truth_baseline)
+    assert m.ratio <= MisfitOptions().misfit_ratio and not m.misfit
+    assert m.intervals == {}                            # no misfit: the naive intervals stand, none widened
+    for rec, w in zip(m.records, white):                # the floor is the noise put in: 0.02 coloured + white
+        assert np.sqrt(rec.noise_power) == pytest.approx(np.sqrt(0.02 ** 2 + w ** 2), rel=0.2)
+    fit = dict(zip(prob.names, x))
+    for name in ("K_s3", "F_0"):                         # the fit itself is of the truth, within 2 %
+        assert fit[name] == pytest.approx(case.truth_baseline[name], rel=0.02)
+
+
+def test_identify_calls_no_misfit_on_exact_model_records_low_passed_at_40_hz():
+    # before: the model's own harmonics above the recorder's 40 Hz low-pass were taken for misfit, ratio 5.03
+    case = _exact_case()
+    sos = butter(4, 40.0, fs=FS, output="sos")
+    recs = [replace(r, seat_acc=sosfiltfilt(sos, r.seat_acc), base_acc=sosfiltfilt(sos, r.base_acc))
+            for r in case.train]
+    prob, x, ident, m = _identify(recs, case.truth_baseline)
+    assert m.ratio <= MisfitOptions().misfit_ratio and not m.misfit
+    assert m.intervals == {}
+    fit = dict(zip(prob.names, x))
+    for name in ("K_s3", "F_0"):    # the fit against filtered records is biased (the model is not filtered)
+        assert fit[name] == pytest.approx(case.truth_baseline[name], rel=0.05)
+
+
+# a record's features computed once (features.py) ----------------------------------------------------
+def test_one_diagnosis_computes_each_records_measured_seat_psd_once(monkeypatch, tmp_path):
+    import tuner.analysis.diagnosis.plots as plots
+    import tuner.signals.spectra as spectra
+    from tuner.analysis.diagnosis import run_diagnosis
+    from tuner.datasets.blind import make_case
+    case = make_case("end_stop", 0.6, seed=42, duration_s=10.0)
+    measured = {r.name: np.asarray(r.seat_acc[K:]) for r in case.train + case.holdout}
+    calls = {name: 0 for name in measured}
+    real = spectra.welch_psd
+
+    def counting(acc, *args, **kw):
+        for name, seat in measured.items():
+            if np.shape(acc) == seat.shape and np.array_equal(acc, seat):
+                calls[name] += 1
+        return real(acc, *args, **kw)
+    monkeypatch.setattr(spectra, "welch_psd", counting)
+    monkeypatch.setattr(plots, "welch_psd", counting)
+    rep = run_diagnosis(case.train, case.holdout, seed=7, effects=("end_stop", "stiction"))
+    assert rep.verdict["effect"] == "end_stop"        # a diagnosis with a rung: floors re-estimated, split checked
+    assert all(calls[r.name] == 1 for r in case.holdout), calls
+    assert all(calls[r.name] <= 1 for r in case.train), calls      # the swapped split's floor reads train's
+    rep.plot(tmp_path)                                  # the plots read the diagnosis's features too
+    assert all(calls[r.name] == 1 for r in case.holdout), calls

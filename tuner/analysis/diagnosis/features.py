@@ -1,0 +1,143 @@
+"""A record's features, computed once: what every stage of the diagnosis reads of a measured record.
+
+``record_features(rec, fs, k, opt)`` -> ``RecordFeatures``: the measured seat and base Welch PSDs
+(one segment rule, ``signals.segment_s``), band means and powers of the measured seat, its variance
+after the skip, its Wk weighted RMS, the low-passed measured travel and its velocity, the travel
+sensor's noise density and the records' recorded bandwidth (``recorded_hi_hz``, the noise
+estimator's input: see ``noise.py``). Before this module the holdout's spectra were computed about
+seven times along one diagnosis (noise floor, 'where', per-band gaps, coherence).
+
+What depends on a model (its simulated seat acceleration) stays per model: ``ModelSpectra`` holds a
+simulation's auto-PSD and its cross-PSD with the measured seat, from which the residual PSD follows
+exactly (Welch is linear in the segments' spectra: S_rr = S_ss + S_mm - 2 Re S_sm), and
+``SpectraCache`` computes each model's once per record (keyed by the model's name).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.signal import csd
+
+from ...signals import spectra
+from .options import DiagnosisOptions
+from .signals import band_means, band_table, lowpass, noise_density, segment_s, wrms
+
+_OVERLAP = 0.5          # the one Welch overlap of the diagnosis (spectra.welch_psd's default)
+
+
+@dataclass(frozen=True, eq=False)
+class RecordFeatures:
+    """One measured record, analysed once. Arrays after the skip of ``k`` samples unless named."""
+
+    name: str
+    fs_hz: float
+    k: int                          # samples skipped (start-up) [-]
+    segment_s: float                # Welch segment [s]
+    seat: np.ndarray                # measured seat acceleration after the skip [m/s^2]
+    f_hz: np.ndarray                # Welch frequencies [Hz]
+    seat_psd: np.ndarray            # measured seat PSD [(m/s^2)^2/Hz]
+    base_psd: np.ndarray            # measured base PSD [(m/s^2)^2/Hz]
+    band_psd: np.ndarray            # band-mean measured seat PSD per band of ``signals.band_table`` [(m/s^2)^2/Hz]
+    band_power: np.ndarray          # measured seat power per band [(m/s^2)^2]
+    variance: float                 # of the measured seat after the skip [(m/s^2)^2]
+    wrms_m_s2: float                # ISO 2631-1 Wk weighted RMS of the whole measured seat record [m/s^2]
+    travel: np.ndarray | None       # measured travel low-passed at travel_lowpass_hz, whole record [m]
+    velocity: np.ndarray | None     # its rate, whole record [m/s]
+    travel_noise_density: float     # travel sensor noise density (lowest band PSD above noise_band_lo_hz) [m^2/Hz]
+    base_noise_density: float       # base accelerometer's, the same way [(m/s^2)^2/Hz]
+    recorded_hi_hz: float           # the records' bandwidth: above it the measured seat holds nothing [Hz]
+    n_independent: float            # equivalent number of independent Welch segments [-]
+
+    @property
+    def df_hz(self) -> float:
+        return float(self.f_hz[1] - self.f_hz[0])
+
+
+def welch_segments(n: int, fs: float, seg_s: float) -> tuple[int, int]:
+    """(samples per segment, overlap in samples) of ``spectra.welch_psd`` for ``n`` samples."""
+    nper = min(n, max(2, int(round(seg_s * fs))))
+    return nper, int(_OVERLAP * nper)
+
+
+def independent_segments(n: int, nper: int, noverlap: int) -> float:
+    """Equivalent number of independent Welch segments [-]: K^2 / (K + 2 (K - 1) rho^2) for K Hann
+    segments overlapping by half, rho = 0.167 the correlation of neighbouring segments' spectra
+    (Welch 1967; only neighbours overlap at 50 %)."""
+    n_seg = 1 + (n - nper) // max(1, nper - noverlap)
+    return n_seg * n_seg / (n_seg + 2.0 * (n_seg - 1) * 0.167 ** 2)
+
+
+def recorded_bandwidth(bands, band_psd, opt: DiagnosisOptions) -> float:
+    """Lower edge [Hz] of the first band of a recorder's low-pass (inf when there is none): the band
+    after which the measured seat's band PSD falls by more than ``opt.recorded_rolloff_db`` per
+    one-third octave. The band holding the filter's corner is already attenuated (a zero-phase 4th
+    order Butterworth is -6 dB there), so it counts as outside."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        drops = 10.0 * np.log10(band_psd[:-1] / band_psd[1:])
+    steep = np.flatnonzero(np.isfinite(drops) & (drops > opt.recorded_rolloff_db))
+    return float(bands.lower_hz[steep[0]]) if steep.size else math.inf
+
+
+def record_features(rec, fs: float, k: int, opt: DiagnosisOptions, bands=None) -> RecordFeatures:
+    """The features of ``rec`` (a ``Recording`` with seat_acc) after ``k`` skipped samples."""
+    bands = band_table(fs, opt) if bands is None else bands
+    seat = np.asarray(rec.seat_acc, dtype=float)[k:]
+    seg = segment_s(seat.size, fs, opt)
+    f, p_seat = spectra.welch_psd(seat, fs, segment_s=seg)
+    _, p_base = spectra.welch_psd(np.asarray(rec.base_acc, dtype=float)[k:], fs, segment_s=seg)
+    band_psd, band_power = band_means(f, p_seat, bands)
+    travel = velocity = None
+    travel_nd = math.nan
+    if getattr(rec, "travel", None) is not None:
+        travel = lowpass(rec.travel, fs, opt.travel_lowpass_hz)
+        velocity = np.gradient(travel) * fs
+        f_t, p_t = spectra.welch_psd(np.asarray(rec.travel, dtype=float)[k:], fs, segment_s=seg)
+        travel_nd = noise_density(f_t, p_t, bands, opt)
+    nper, nover = welch_segments(seat.size, fs, seg)
+    return RecordFeatures(
+        name=rec.name, fs_hz=float(fs), k=int(k), segment_s=float(seg), seat=seat, f_hz=f, seat_psd=p_seat,
+        base_psd=p_base, band_psd=band_psd, band_power=band_power,
+        variance=float(np.mean((seat - seat.mean()) ** 2)), wrms_m_s2=wrms(rec.seat_acc, fs),
+        travel=travel, velocity=velocity, travel_noise_density=float(travel_nd),
+        base_noise_density=noise_density(f, p_base, bands, opt),
+        recorded_hi_hz=recorded_bandwidth(bands, band_psd, opt),
+        n_independent=independent_segments(seat.size, nper, nover))
+
+
+@dataclass(frozen=True, eq=False)
+class ModelSpectra:
+    """A model's simulated seat acceleration on one record, against the measured one (same segments)."""
+
+    sim_psd: np.ndarray             # S_ss [(m/s^2)^2/Hz]
+    cross_psd: np.ndarray           # S_sm, complex [(m/s^2)^2/Hz]
+    residual_psd: np.ndarray        # S_rr of r = sim - meas [(m/s^2)^2/Hz]
+    coherence: np.ndarray           # |S_sm|^2 / (S_ss S_mm) [-]
+
+
+def model_spectra(feat: RecordFeatures, a_sim) -> ModelSpectra:
+    """``a_sim``: the model's seat acceleration on the whole record [m/s^2]."""
+    s = np.asarray(a_sim, dtype=float)[feat.k:]
+    nper, nover = welch_segments(s.size, feat.fs_hz, feat.segment_s)
+    kw = dict(fs=feat.fs_hz, window="hann", nperseg=nper, noverlap=nover, detrend="constant", scaling="density")
+    _, s_ss = csd(s, s, **kw)
+    _, s_sm = csd(s, feat.seat, **kw)
+    s_ss = s_ss.real
+    s_rr = np.maximum(s_ss + feat.seat_psd - 2.0 * s_sm.real, 0.0)      # rounding can dip below zero
+    with np.errstate(divide="ignore", invalid="ignore"):
+        coh = np.where(s_ss * feat.seat_psd > 0, np.abs(s_sm) ** 2 / (s_ss * feat.seat_psd), 0.0)
+    return ModelSpectra(s_ss, s_sm, s_rr, np.clip(coh, 0.0, 1.0))
+
+
+class SpectraCache:
+    """Each model's ``ModelSpectra`` on each record, computed once: get(name, i, feats[i], sim)."""
+
+    def __init__(self):
+        self._store = {}
+
+    def get(self, name: str, i: int, feat: RecordFeatures, a_sim) -> ModelSpectra:
+        key = (name, i)
+        if key not in self._store:
+            self._store[key] = model_spectra(feat, a_sim)
+        return self._store[key]
