@@ -70,7 +70,7 @@ def test_coloured_noise_is_found_in_its_own_bands():
 
 def test_bursts_where_the_seat_moves_most_are_not_taken_for_noise():
     # a misfit that acts only at the largest excursions (as an end stop): incoherent with the model,
-    # so the coherence alone would count it as noise; the quiet windows hold only the sensor noise
+    # so the coherence alone would count it as noise; where the seat moves least only the sensor noise is
     base, seat = _seat(40.0, seed=6)
     sigma = 0.005
     burst = np.where(np.abs(seat) > 2.0 * np.std(seat), 0.3 * np.sign(seat) * np.random.default_rng(7).random(seat.size), 0)
@@ -186,3 +186,26 @@ def test_one_diagnosis_computes_each_records_measured_seat_psd_once(monkeypatch,
     assert all(calls[r.name] <= 1 for r in case.train), calls      # the swapped split's floor reads train's
     rep.plot(tmp_path)                                  # the plots read the diagnosis's features too
     assert all(calls[r.name] == 1 for r in case.holdout), calls
+
+
+@pytest.mark.parametrize("band", [None, (0.5, 8.0)])
+def test_the_diagnosis_floor_is_the_seat_noise_put_in_and_a_perfect_model_is_none(band):
+    # noise-free records of the exact model plus seat noise of a known RMS, white or band-limited: the
+    # floor must be that power over the measured variance, and the verdict none (the white floor from
+    # above 10 Hz put the 0.5-8 Hz case at 20x its noise)
+    from tuner.analysis.diagnosis import run_diagnosis
+    from tuner.datasets.blind import make_case
+    from tuner.datasets.field import NO_NOISE
+    case = make_case("none", 0.0, seed=41, duration_s=10.0, noise=NO_NOISE)
+    sigma = 0.02
+    noisy, noise = [], []
+    for i, r in enumerate(case.train + case.holdout):
+        n = (sigma * np.random.default_rng(50 + i).standard_normal(r.seat_acc.size) if band is None
+             else band_noise(r.duration_s, sigma, seed=50 + i, band=band))
+        noisy.append(replace(r, seat_acc=r.seat_acc + n))
+        noise.append(float(np.mean(n[K:] ** 2)))          # the noise power put in, after the skip
+    train, holdout = noisy[:len(case.train)], noisy[len(case.train):]
+    rep = run_diagnosis(train, holdout, seed=7, effects=("stiction",))
+    assert rep.verdict["effect"] == "none" and rep.baseline["gap_over_noise"] < DiagnosisOptions().none_ratio
+    for row, rec, power in zip(rep.per_record, holdout, noise[len(case.train):]):
+        assert row["noise_floor"] == pytest.approx(power / np.var(rec.seat_acc[K:]), rel=0.25)

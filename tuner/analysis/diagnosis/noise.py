@@ -8,37 +8,45 @@ Per record and model (its simulated seat acceleration s against the measured m, 
    independent segments (``features.independent_segments``): fitting one complex gain per frequency
    to n segments keeps (n - 1) / n of the noise power, so the raw estimate is low by that factor
    (3 segments of a 9 s record: by a third). Sensor noise, whatever its colour, is incoherent with
-   the simulation: a perfect model leaves N(f) = S_noise(f), in every band. This replaces the old
-   white-noise assumption (one density from the lowest band above 10 Hz, times fs / 2), which took
-   0.02 m/s^2 of noise band-limited to 0.5-8 Hz for a misfit (ratio 4.98 on two 10 s records of the
-   exact model; 1.09 now). The base accelerometer's noise enters s through the model and is
-   incoherent with m too, so N(f) holds it: it is not added again.
+   the simulation, so a perfect model leaves N(f) = S_noise(f) in every band; a linear error (a
+   gain, a shifted resonance) is coherent with s and never counted. This replaces the white-noise
+   assumption (one density from the lowest band above 10 Hz, times fs / 2). The base accelerometer's
+   noise reaches s through the model and is incoherent with m too, so N(f) holds it.
 2. **Above the records' bandwidth, the residual itself.** When the measured seat PSD falls by more
-   than ``recorded_rolloff_db`` per one-third octave (a recorder's low-pass: no seat does that, its
-   sensor noise would not let it), the bands from the filter's corner up hold nothing measured to fit,
-   and a model driven by the filtered base still puts its friction's and stops' harmonics there. What
-   it leaves there is no misfit of what was recorded: N(f) = S_rr(f) there. Exact-model records
-   low-pass filtered at 40 Hz (4th-order Butterworth, zero phase, seat and base): ratio 5.03 before,
-   1.04 now.
-3. **Only what repeats between segments of the record.** Nonlinearity also lowers the coherence: an
-   end stop the model lacks leaves a residual incoherent with s, and step 1 alone counted it as noise
-   (ratio 0.72 on the withheld end stop of ``tests/test_identify_misfit.py``). Sensor noise is
-   stationary; a missing stop or knee acts in bursts, when the travel is large. So the noise power is
-   at most the residual's typical power in windows of ``noise_window_s``, the median over windows
-   (half overlap): the withheld end stop 11.5 (pooled over its two records), the exact model with
-   either noise 1.04-1.09. The median of a stationary noise's window powers is a little below their
-   mean (5-8 % in these cases): the floor errs towards "misfit". N(f) is scaled down to that power.
+   than ``recorded_rolloff_db`` from one one-third-octave band to the next (a recorder's low-pass: the
+   seat's own roll-off is far gentler, and its sensor noise would stop it), the bands from the
+   filter's corner up hold nothing measured to fit, while a model driven by the filtered base still
+   puts its friction's and stops' harmonics there. What it leaves there is no misfit of what was
+   recorded: the floor takes the residual's power there, and steps 1 and 3 judge the rest.
+3. **Only what the residual holds wherever the seat is.** Nonlinearity lowers the coherence too: an
+   end stop or a friction the model lacks leaves a residual incoherent with s, and step 1 alone counts
+   it as noise (withheld end stop of ``tests/test_identify_misfit.py``: ratio 0.72). Sensor noise is
+   the same however much the seat moves; a missing stop acts where it moves most, a missing friction
+   where it moves least. So the windows of ``noise_window_s`` are put in ``noise_motion_bins`` bins
+   by the simulated seat's variance in them, and the noise power is at most the lowest bin's median
+   residual power plus its standard error (the lowest of several medians of one noise is low by about
+   that), divided by the median's share of the mean for a noise of N(f)'s spectrum (``median_share``).
+   N(f) is scaled down to that power.
 
-Limits. A misfit that is both stationary (acting on every cycle) and not linear in the simulation
-(a friction or stiffness form the model lacks, acting at every reversal) passes both tests and is
-counted as noise as far as it is incoherent with s; a linear error (a gain, a resonance shifted) is
-coherent with s and never counted. The coherence needs several segments: on records shorter than
-about 3 Welch segments the n / (n - 1) correction is large. A low-pass below the seat's own band
-cannot be told from the seat's dynamics by its roll-off and is not detected.
+Measured (identify's ratio, two 10 s records of the exact model, five free parameters; before -> now):
+0.02 m/s^2 RMS of seat noise band-limited to 0.5-8 Hz 4.98 -> 1.05; seat and base low-pass filtered
+at 40 Hz (4th-order Butterworth, zero phase) 5.03 -> 1.04; 0.5 % white noise 1.35 -> 1.07; the
+withheld end stop 48.4 -> 18.0 (misfit above 2). Diagnosis: noise-free exact-model records with the
+same 0.5-8 Hz noise gave 'unexplained' at 277x the old floor, now 'none'; the compound tests' end stop
++ stiction case, with step 3 taking only the quietest quarter of windows, let the stiction that was
+left after the end stop pass as noise (floor 0.0104 against the 3.9e-5 of the old estimate) and
+stopped at the end stop; with the bins the floor is 2.7e-5 and both are named.
 
-Which models (``noise_floors``): the per-record minimum over the models given, i.e. the baseline and
-the verdict's own set (``run.py``), never every candidate the search tried, so the floor does not move
-with what the search happened to try. A model's misfit can only raise its estimate.
+Limits. A misfit that acts alike at every level of motion and is not linear in the simulation passes
+all three steps and is counted as noise, as far as it is incoherent with s; the bins only bound it
+(the stiction left after an end stop above: 2.65x the floor it passes as, where 2 is the line). The
+coherence needs several segments: on records shorter than about 3 Welch segments the n / (n - 1)
+correction is large. A low-pass inside the seat's own band cannot be told from the seat's dynamics by
+its roll-off and is not detected.
+
+Which models (``noise_floors``): the per-record lowest estimate over the models given, i.e. the
+baseline and the verdict's own set (``run.py``), never every candidate the search tried, so the floor
+does not move with what the search happened to try. A model's misfit can only raise its estimate.
 """
 from __future__ import annotations
 
@@ -48,6 +56,7 @@ import numpy as np
 
 from .features import RecordFeatures, SpectraCache, model_spectra
 from .options import DiagnosisOptions
+from .signals import lowpass
 
 
 def noisy_base(rec, feat: RecordFeatures, rng: np.random.Generator) -> np.ndarray:
@@ -69,25 +78,37 @@ def median_share(psd, df_hz: float, window_s: float) -> float:
     return (1.0 - 2.0 / (9.0 * nu)) ** 3
 
 
-def quiet_window_power(r, a_sim, fs: float, opt: DiagnosisOptions) -> float:
-    """The residual's power where the seat is quiet [its unit^2]: over windows of ``opt.noise_window_s``
-    (half overlap), the median mean square of ``r`` among the ``opt.noise_quiet_share`` of windows in
-    which the simulated seat ``a_sim`` (after the skip, as ``r``) moves least (the mean square of ``r``
-    when the record holds fewer than 8 windows). Windows are chosen by the simulation, not the
-    measurement, so the choice does not prefer stretches where the sensor noise happened to be low.
-    A median, not a mean: below the noise's mean by ``median_share`` (the caller divides by it)."""
+def motion_binned_power(r, a_sim, fs: float, opt: DiagnosisOptions) -> float:
+    """The residual's power where it is least [its unit^2]: over windows of ``opt.noise_window_s`` (half
+    overlap) binned by how much the simulated seat ``a_sim`` moves in them (``opt.noise_motion_bins``
+    bins of equal counts, by its variance in the window), the lowest of the bins' median mean squares
+    of ``r`` plus its standard error (the mean square of ``r`` when the record holds fewer than 4 windows per bin). Sensor noise
+    is the same in every bin; a missing stop is largest where the seat moves most, a missing friction
+    where it moves least. Bins are made by the simulation, not the measurement, so they do not sort
+    the sensor noise. A median, not a mean: below the noise's mean by ``median_share`` (the caller
+    divides by it)."""
     n = max(2, int(round(opt.noise_window_s * fs)))
-    if r.size < 4 * n:
+    n_bins = opt.noise_motion_bins
+    starts = np.arange(0, max(0, r.size - n + 1), max(1, n // 2))
+    if starts.size < 4 * n_bins:
         return float(np.mean(r * r))
-    starts = np.arange(0, r.size - n + 1, max(1, n // 2))
 
     def window_means(x):
         c = np.concatenate([[0.0], np.cumsum(x)])
         return (c[starts + n] - c[starts]) / n
     s = np.asarray(a_sim, dtype=float)
     moving = window_means(s * s) - window_means(s) ** 2           # the seat's variance in each window
-    quiet = moving <= np.quantile(moving, opt.noise_quiet_share)
-    return float(np.median(window_means(r * r)[quiet]))
+    power = window_means(r * r)
+    order = np.argsort(moving, kind="stable")
+
+    def level(p):
+        # the bin's median plus its standard error (1.2533 sd / sqrt(m), the sd from the median absolute
+        # deviation so that a bin's few bursts do not inflate it, half of the overlapping windows counted
+        # as independent): the lowest of several medians of one stationary noise is below their common
+        # value by about one standard error, and this puts it back
+        med = float(np.median(p))
+        return med + 1.2533 * 1.4826 * float(np.median(np.abs(p - med))) / np.sqrt(max(1.0, p.size / 2.0))
+    return float(min(level(power[chunk]) for chunk in np.array_split(order, n_bins)))
 
 
 def record_noise(feat: RecordFeatures, a_sim, opt: DiagnosisOptions, spectra=None) -> tuple[float, np.ndarray]:
@@ -98,13 +119,18 @@ def record_noise(feat: RecordFeatures, a_sim, opt: DiagnosisOptions, spectra=Non
     n = feat.n_independent
     psd = (1.0 - ms.coherence) * feat.seat_psd * (n / (n - 1.0) if n > 1.5 else 1.0)
     out = feat.f_hz >= feat.recorded_hi_hz
-    psd = np.where(out, ms.residual_psd, psd)
-    power = float(np.sum(psd) * feat.df_hz)
     s = np.asarray(a_sim, dtype=float)[feat.k:]
-    typical = quiet_window_power(s - feat.seat, s, feat.fs_hz, opt) / median_share(psd, feat.df_hz, opt.noise_window_s)
-    if power > typical > 0:
-        psd = psd * (typical / power)
-        power = typical
+    r = s - feat.seat
+    beyond = float(np.sum(ms.residual_psd[out]) * feat.df_hz)
+    if out.any():               # the bound below is for what was recorded: the residual below the low-pass
+        r = lowpass(r, feat.fs_hz, feat.recorded_hi_hz)
+    inside = float(np.sum(psd[~out]) * feat.df_hz)
+    bound = motion_binned_power(r, s, feat.fs_hz, opt) / median_share(psd[~out], feat.df_hz, opt.noise_window_s)
+    if inside > bound > 0:
+        psd = np.where(out, psd, psd * (bound / inside))
+        inside = bound
+    psd = np.where(out, ms.residual_psd, psd)
+    power = inside + beyond
     return power, psd
 
 

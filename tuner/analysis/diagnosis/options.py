@@ -53,14 +53,14 @@ class DiagnosisOptions:
                                      "above this, where the seat's dynamics leave the sensor noise (the seat "
                                      "channel's noise is estimated per band: noise.py)")
     noise_window_s: float = option(0.25, _POSITIVE, "s",
-                                   "windows of the residual's running power; the noise power is at most its median "
-                                   "where the seat is quiet (noise.py): an end stop acts in bursts of about 0.1 s at "
-                                   "the travel peaks")
-    noise_quiet_share: float = option(0.25, Interval(0.0, 1.0, "right"), "-",
-                                      "share of the windows, those where the simulated seat moves least, whose "
-                                      "median residual power bounds the noise power: sensor noise is the same there, "
-                                      "a missing stop or knee is not (withheld end stop: ratio 30 with a quarter, "
-                                      "11.5 with all windows; exact-model records 1.04-1.10 either way)")
+                                   "windows of the residual's running power (noise.py): an end stop acts in bursts "
+                                   "of about 0.1 s at the travel peaks, friction at each reversal (every 0.33 s at "
+                                   "1.5 Hz), so shorter windows than a half period of the seat are needed to tell "
+                                   "where they act")
+    noise_motion_bins: int = option(4, _AT_LEAST_ONE, "-",
+                                    "bins of those windows by how much the simulated seat moves; the noise power "
+                                    "is at most the lowest bin's median residual power (noise.py): sensor noise is "
+                                    "the same in every bin, a missing stop or friction is not")
     recorded_rolloff_db: float = option(15.0, _POSITIVE, "dB",
                                         "a fall of the measured seat PSD by more than this from one one-third-octave "
                                         "band to the next marks a recorder's low-pass (a 4th-order Butterworth at "

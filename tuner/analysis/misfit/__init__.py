@@ -10,8 +10,8 @@
    frequency, the part of the measured seat acceleration not coherent with the identified model's
    (sensor noise of any colour; the base accelerometer's reaches the residual through the model and is
    in it too), the residual itself above a recorder's low-pass (nothing measured to fit there), and at
-   most the residual's power where the seat is quiet (a missing stop acts at the travel peaks, sensor
-   noise everywhere). The base accelerometer's share is reported beside it (its white noise of the
+   most the residual's typical power at the level of motion where it is least (a missing stop acts
+   where the seat moves most, a missing friction where it moves least, sensor noise everywhere). The base accelerometer's share is reported beside it (its white noise of the
    density of the base's lowest band above ``noise_band_lo_hz``, one seeded realisation driven through
    the identified model). ratio = mean residual
    power / mean noise power [-], pooled over the analysed samples of all records, so that it is
@@ -22,7 +22,7 @@
    (diagnose on holdout records, identify on the records it fitted). A misfit that acts on every cycle and
    is not linear in the model's response can pass for noise (``diagnosis.noise``'s limits); exact-model
    records with 0.02 m/s^2 of noise in 0.5-8 Hz, or low-pass filtered at 40 Hz, give 1.05 and 1.04 (4.98
-   and 5.03 with the white floor from above 10 Hz it replaced), the withheld end stop 22.9 (it was over 10).
+   and 5.03 with the white floor from above 10 Hz it replaced), the withheld end stop 18.0 (48.4 before).
 3. **Widened intervals** (``intervals.py``), only when it misfits. The naive Fisher interval takes
    sigma^2 (J^T J)^-1 with one sigma^2 for every sample: white residuals of one variance. A model
    error leaves a residual that is coloured (it follows the seat's dynamics) and larger on some

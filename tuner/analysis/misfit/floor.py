@@ -1,7 +1,7 @@
 """One record's time residual at the identified parameters and its noise floor, estimated from the
 data alone with the diagnosis's estimator (``tuner.analysis.diagnosis.noise.record_noise``: the part of
 the measured seat incoherent with the model, per frequency, bounded by the residual's typical
-power between windows), so identify's ratio and diagnose's gap over noise mean the same."""
+power at the level of motion where it is least), so identify's ratio and diagnose's gap over noise mean the same."""
 from __future__ import annotations
 
 import math
