@@ -163,13 +163,30 @@ def test_identify_calls_no_misfit_on_exact_model_records_low_passed_at_40_hz():
 
 
 # a record's features computed once (features.py) ----------------------------------------------------
-def test_one_diagnosis_computes_each_records_measured_seat_psd_once(monkeypatch, tmp_path):
+def test_a_models_spectra_from_the_cross_spectrum_equal_the_direct_ones():
+    # S_rr = S_ss + S_mm - 2 Re S_sm (Welch is linear in the segments' spectra): a second implementation
+    from scipy.signal import coherence
+    from tuner.analysis.diagnosis.features import model_spectra
+    from tuner.signals.spectra import welch_psd
+    base, seat = _seat(20.0, seed=13)
+    meas = 0.9 * seat + 0.01 * np.random.default_rng(14).standard_normal(seat.size)
+    feat = record_features(_record(base, meas), FS, K, OPT)
+    ms = model_spectra(feat, seat)
+    f, direct = welch_psd(seat[K:] - meas[K:], FS, segment_s=feat.segment_s)
+    np.testing.assert_allclose(ms.residual_psd, direct, rtol=1e-9, atol=1e-12 * direct.max())
+    nper = int(round(feat.segment_s * FS))
+    _, coh = coherence(seat[K:], meas[K:], fs=FS, nperseg=nper, noverlap=nper // 2)
+    np.testing.assert_allclose(ms.coherence, coh, rtol=1e-9, atol=1e-12)
+
+
+def test_one_diagnosis_computes_each_records_measured_psds_once(monkeypatch, tmp_path):
     import tuner.analysis.diagnosis.plots as plots
     import tuner.signals.spectra as spectra
     from tuner.analysis.diagnosis import run_diagnosis
     from tuner.datasets.blind import make_case
     case = make_case("end_stop", 0.6, seed=42, duration_s=10.0)
     measured = {r.name: np.asarray(r.seat_acc[K:]) for r in case.train + case.holdout}
+    measured |= {f"{r.name} base": np.asarray(r.base_acc[K:]) for r in case.train + case.holdout}
     calls = {name: 0 for name in measured}
     real = spectra.welch_psd
 
@@ -182,7 +199,8 @@ def test_one_diagnosis_computes_each_records_measured_seat_psd_once(monkeypatch,
     monkeypatch.setattr(plots, "welch_psd", counting)
     rep = run_diagnosis(case.train, case.holdout, seed=7, effects=("end_stop", "stiction"))
     assert rep.verdict["effect"] == "end_stop"        # a diagnosis with a rung: floors re-estimated, split checked
-    assert all(calls[r.name] == 1 for r in case.holdout), calls
+    for rec in case.holdout:                           # seat and base, once each
+        assert calls[rec.name] == 1 and calls[f"{rec.name} base"] == 1, calls
     assert all(calls[r.name] <= 1 for r in case.train), calls      # the swapped split's floor reads train's
     rep.plot(tmp_path)                                  # the plots read the diagnosis's features too
     assert all(calls[r.name] == 1 for r in case.holdout), calls

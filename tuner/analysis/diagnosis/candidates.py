@@ -76,14 +76,22 @@ def simplest_form(problem, best, tol: float):
 
 
 def score_candidate(raw, base, holdout, fs, k, base_record_gaps, base_gap, floor_gap, meas_wrms,
-                    opt: DiagnosisOptions) -> CandidateResult:
+                    opt: DiagnosisOptions, features=None) -> CandidateResult:
     """Holdout gap [-] per record and overall, its shrink against the baseline [%], the Wk weighted
-    RMS error [%] per record, and whether the candidate qualifies (``opt.min_excess_shrink``)."""
+    RMS error [%] per record, and whether the candidate qualifies (``opt.min_excess_shrink``).
+    ``features``: the holdout records' ``features.RecordFeatures`` (their measured seat after the skip
+    and its variance, not computed again per candidate)."""
     effect, best = raw["effect"], raw["fit"]
     per_record, gaps = {}, []
-    for rec, a, g0 in zip(holdout, raw["sims"], base_record_gaps):
+    for i, (rec, a, g0) in enumerate(zip(holdout, raw["sims"], base_record_gaps)):
         ok = bool(np.all(np.isfinite(a)))
-        g = float(gap(a, rec.seat_acc, k)) if ok else math.inf
+        if not ok:
+            g = math.inf
+        elif features is not None:      # the gap metric, signals.gap, with the measured variance read once
+            r = a[k:] - features[i].seat
+            g = float(np.mean(r * r) / features[i].variance)
+        else:
+            g = float(gap(a, rec.seat_acc, k))
         gaps.append(g)
         w = wrms(a, fs) if ok else math.nan
         per_record[rec.name] = {"gap": g, "shrink_pct": 100.0 * (1.0 - g / g0),

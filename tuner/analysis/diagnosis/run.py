@@ -151,7 +151,8 @@ def _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend
     base_wrms = {r.name: wrms(a, fs) for r, a in zip(holdout, base_sim)}
 
     def score(raw):          # against the noise floor of the moment (it is re-estimated after the ladder)
-        return score_candidate(raw, base, holdout, fs, k, record_gaps, base_gap, floor_gap, meas_wrms, opt)
+        return score_candidate(raw, base, holdout, fs, k, record_gaps, base_gap, floor_gap, meas_wrms, opt,
+                               features=feats)
 
     # 4. the ladder: forward selection of effects and faults on the holdout bootstrap
     resampler = BlockResampler(holdout, fs, k, opt, np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(4,))))
