@@ -28,10 +28,12 @@ Per record and model (its simulated seat acceleration s against the measured m, 
    that), divided by the median's share of the mean for a noise of N(f)'s spectrum (``median_share``).
    N(f) is scaled down to that power.
 
-Measured (identify's ratio, two 10 s records of the exact model, five free parameters; before -> now):
-0.02 m/s^2 RMS of seat noise band-limited to 0.5-8 Hz 4.98 -> 1.05; seat and base low-pass filtered
-at 40 Hz (4th-order Butterworth, zero phase) 5.03 -> 1.04; 0.5 % white noise 1.35 -> 1.07; the
-withheld end stop 48.4 -> 18.0 (misfit above 2). Diagnosis: noise-free exact-model records with the
+Measured (identify's ratio on two 10 s records, highway 65 and gravel 50 km/h, five free parameters,
+blind-case seeds 0-5; the white-floor estimate before -> this one): the exact model with 0.02 m/s^2 RMS
+of seat noise band-limited to 0.5-8 Hz 3.8-6.2 -> 0.99-1.15 (seed 0: 4.98 -> 1.05); with seat and base
+low-pass filtered at 40 Hz (4th-order Butterworth, zero phase) 5.3-7.9 -> 1.04-1.16 (seed 0: 5.03 ->
+1.04); with 0.5 % white noise only 1.35-1.83 -> 1.07-1.58; a withheld end stop (strength 0.5)
+38-287 -> 18-72, every one a misfit (above 2). Diagnosis: noise-free exact-model records with the
 same 0.5-8 Hz noise gave 'unexplained' at 277x the old floor, now 'none'; the compound tests' end stop
 + stiction case, with step 3 taking only the quietest quarter of windows, let the stiction that was
 left after the end stop pass as noise (floor 0.0104 against the 3.9e-5 of the old estimate) and
@@ -63,7 +65,8 @@ def noisy_base(rec, feat: RecordFeatures, rng: np.random.Generator) -> np.ndarra
     """The base acceleration plus one seeded realisation of white noise [m/s^2] of the base
     accelerometer's noise density (``feat.base_noise_density``): driving a model with it shows what
     the base sensor's noise propagates (identify's report splits the noise power with it)."""
-    return rec.base_acc + math.sqrt(feat.base_noise_density * feat.fs_hz / 2.0) * rng.standard_normal(rec.base_acc.size)
+    sigma = math.sqrt(feat.base_noise_density * feat.fs_hz / 2.0)          # white over 0 to fs / 2 [m/s^2]
+    return rec.base_acc + sigma * rng.standard_normal(rec.base_acc.size)
 
 
 def median_share(psd, df_hz: float, window_s: float) -> float:
@@ -82,9 +85,9 @@ def motion_binned_power(r, a_sim, fs: float, opt: DiagnosisOptions) -> float:
     """The residual's power where it is least [its unit^2]: over windows of ``opt.noise_window_s`` (half
     overlap) binned by how much the simulated seat ``a_sim`` moves in them (``opt.noise_motion_bins``
     bins of equal counts, by its variance in the window), the lowest of the bins' median mean squares
-    of ``r`` plus its standard error (the mean square of ``r`` when the record holds fewer than 4 windows per bin). Sensor noise
-    is the same in every bin; a missing stop is largest where the seat moves most, a missing friction
-    where it moves least. Bins are made by the simulation, not the measurement, so they do not sort
+    of ``r`` plus its standard error (the mean square of ``r`` when the record holds fewer than 4
+    windows per bin). Sensor noise is the same in every bin; a missing stop is largest where the seat
+    moves most, a missing friction where it moves least. Bins are made by the simulation, not the measurement, so they do not sort
     the sensor noise. A median, not a mean: below the noise's mean by ``median_share`` (the caller
     divides by it)."""
     n = max(2, int(round(opt.noise_window_s * fs)))

@@ -11,18 +11,19 @@
    (sensor noise of any colour; the base accelerometer's reaches the residual through the model and is
    in it too), the residual itself above a recorder's low-pass (nothing measured to fit there), and at
    most the residual's typical power at the level of motion where it is least (a missing stop acts
-   where the seat moves most, a missing friction where it moves least, sensor noise everywhere). The base accelerometer's share is reported beside it (its white noise of the
-   density of the base's lowest band above ``noise_band_lo_hz``, one seeded realisation driven through
-   the identified model). ratio = mean residual
-   power / mean noise power [-], pooled over the analysed samples of all records, so that it is
-   (residual RMS / noise RMS)^2 of the numbers reported (the diagnosis weights each record by its
-   measured variance instead); every record's own ratio is reported beside.
+   where the seat moves most, a missing friction where it moves least, sensor noise everywhere). The
+   base accelerometer's share is reported beside it (its white noise of the density of the base's
+   lowest band above ``noise_band_lo_hz``, one seeded realisation driven through the identified
+   model). ratio = mean residual power / mean noise power [-], pooled over the analysed samples of
+   all records, so that it is (residual RMS / noise RMS)^2 of the numbers reported (the diagnosis
+   weights each record by its measured variance instead); every record's own ratio is reported beside.
 2. **The rule.** The model misfits when the ratio exceeds ``misfit_ratio`` = the diagnosis's
    ``none_ratio`` (2): identify and diagnose draw the line at the same multiple of the noise floor
-   (diagnose on holdout records, identify on the records it fitted). A misfit that acts on every cycle and
-   is not linear in the model's response can pass for noise (``diagnosis.noise``'s limits); exact-model
-   records with 0.02 m/s^2 of noise in 0.5-8 Hz, or low-pass filtered at 40 Hz, give 1.05 and 1.04 (4.98
-   and 5.03 with the white floor from above 10 Hz it replaced), the withheld end stop 18.0 (48.4 before).
+   (diagnose on holdout records, identify on the records it fitted). A misfit that acts alike at
+   every level of motion and is not linear in the model's response can pass for noise
+   (``diagnosis.noise``'s limits). Exact-model records with 0.02 m/s^2 of noise in 0.5-8 Hz, or
+   low-pass filtered at 40 Hz, give 0.99-1.15 and 1.04-1.16 over six seeds (3.8-6.2 and 5.3-7.9, all
+   misfits, with the white floor from above 10 Hz it replaced), a withheld end stop 18-72 (38-287).
 3. **Widened intervals** (``intervals.py``), only when it misfits. The naive Fisher interval takes
    sigma^2 (J^T J)^-1 with one sigma^2 for every sample: white residuals of one variance. A model
    error leaves a residual that is coloured (it follows the seat's dynamics) and larger on some
