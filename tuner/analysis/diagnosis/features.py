@@ -49,6 +49,8 @@ class RecordFeatures:
     base_noise_density: float       # base accelerometer's, the same way [(m/s^2)^2/Hz]
     recorded_hi_hz: float           # the records' bandwidth: above it the measured seat holds nothing [Hz]
     n_independent: float            # equivalent number of independent Welch segments [-]
+    state_basis: np.ndarray | None  # orthonormal basis (after the skip) of lagged functions of the measured
+                                    # travel and velocity (``state_basis``); None without travel
 
     @property
     def df_hz(self) -> float:
@@ -80,6 +82,43 @@ def recorded_bandwidth(bands, band_psd, opt: DiagnosisOptions) -> float:
     return float(bands.lower_hz[steep[0]]) if steep.size else math.inf
 
 
+def state_lags(fs: float) -> np.ndarray:
+    """Lags [samples] of the state basis: every sample to +-20 ms, then 30 ms to 250 ms in 7 geometric
+    steps (causal: a force error acts on the seat's acceleration for about the seat's half period, 0.33
+    s at 1.5 Hz; the few negative lags absorb the zero-phase low-pass of the travel)."""
+    dense = np.arange(-int(round(0.02 * fs)), int(round(0.02 * fs)) + 1)
+    sparse = np.round(np.geomspace(0.03, 0.25, 7) * fs).astype(int)
+    return np.unique(np.concatenate([dense, sparse]))
+
+
+def state_basis(travel, velocity, k: int, fs: float) -> np.ndarray | None:
+    """An orthonormal basis (QR) of the measured state's nonlinear functions at ``state_lags``, after
+    the skip: x, v, tanh(v / (0.1 s_v)), tanh(v / (0.3 s_v)) (friction and stiction at each reversal),
+    clip(x, +-0.1, 0.3, 1 s_x) (free play and dead zones at each zero crossing), |x| x, |v| v
+    (progressive springs and dampers), max(|x| - 1.5 s_x, 0) sign(x) (end stops), each scaled by its
+    record's spread s_x, s_v so that no clearance or speed is assumed. What of a residual lies in their
+    span is a function of the state, i.e. misfit, never noise (``noise.py``). None when the basis would
+    take more than a fifth of the samples (too short a record to tell)."""
+    x, v = np.asarray(travel, dtype=float), np.asarray(velocity, dtype=float)
+    sx, sv = float(np.std(x)), float(np.std(v))
+    if not (sx > 0 and sv > 0):
+        return None
+    funcs = [x, v, np.tanh(v / (0.1 * sv)), np.tanh(v / (0.3 * sv)), np.clip(x, -0.1 * sx, 0.1 * sx),
+             np.clip(x, -0.3 * sx, 0.3 * sx), np.clip(x, -sx, sx), np.abs(x) * x, np.abs(v) * v,
+             np.maximum(np.abs(x) - 1.5 * sx, 0.0) * np.sign(x)]
+    lags = state_lags(fs)
+    n = x.size - k
+    if len(funcs) * lags.size > n / 5:
+        return None
+    cols = []
+    for g in funcs:
+        g = (g - g.mean()) / (g.std() or 1.0)
+        for lag in lags:            # g(t - lag), the record's ends wrapped (a few samples of 20 s)
+            cols.append(np.roll(g, lag)[k:])
+    q, _ = np.linalg.qr(np.column_stack(cols))
+    return q
+
+
 def record_features(rec, fs: float, k: int, opt: DiagnosisOptions, bands=None) -> RecordFeatures:
     """The features of ``rec`` (a ``Recording`` with seat_acc) after ``k`` skipped samples."""
     bands = band_table(fs, opt) if bands is None else bands
@@ -103,7 +142,8 @@ def record_features(rec, fs: float, k: int, opt: DiagnosisOptions, bands=None) -
         travel=travel, velocity=velocity, travel_noise_density=float(travel_nd),
         base_noise_density=noise_density(f, p_base, bands, opt),
         recorded_hi_hz=recorded_bandwidth(bands, band_psd, opt),
-        n_independent=independent_segments(seat.size, nper, nover))
+        n_independent=independent_segments(seat.size, nper, nover),
+        state_basis=state_basis(travel, velocity, k, fs) if travel is not None else None)
 
 
 @dataclass(frozen=True, eq=False)

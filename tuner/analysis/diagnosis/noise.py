@@ -41,14 +41,19 @@ stopped at the end stop; with the bins the floor is 2.7e-5 and both are named.
 
 Limits. A misfit that acts alike at every level of motion and is not linear in the simulation passes
 all three steps and is counted as noise, as far as it is incoherent with s; the bins only bound it
-(the stiction left after an end stop above: 2.65x the floor it passes as, where 2 is the line). The
+(the stiction left after an end stop above: 2.65x the floor it passes as, where 2 is the line; free
+play, stiction and Coulomb friction on the blind benchmark's baseline: within 2x of it, i.e. the
+baseline's estimate alone would say none). The
 coherence needs several segments: on records shorter than about 3 Welch segments the n / (n - 1)
 correction is large. A low-pass inside the seat's own band cannot be told from the seat's dynamics by
 its roll-off and is not detected.
 
-Which models (``noise_floors``): the per-record lowest estimate over the models given, i.e. the
-baseline and the verdict's own set (``run.py``), never every candidate the search tried, so the floor
-does not move with what the search happened to try. A model's misfit can only raise its estimate.
+Which models (``noise_floors``): the per-record lowest estimate over the models given, which
+``run.py`` makes the baseline and the verdict's own set (before the ladder the best single candidate,
+while climbing the rung sets so far), never every candidate the search tried, so the floor does not
+move with what the search happened to try. A model's misfit can only raise its estimate, so a model
+that fits better gives the truer floor; the baseline alone is not enough (see ``run.py``: a missing
+friction or free play passes the bounds above and puts a baseline's floor near its gap).
 """
 from __future__ import annotations
 
@@ -114,6 +119,16 @@ def motion_binned_power(r, a_sim, fs: float, opt: DiagnosisOptions) -> float:
     return float(min(level(power[chunk]) for chunk in np.array_split(order, n_bins)))
 
 
+def state_unexplained_power(r, basis) -> float:
+    """Mean square [its unit^2] of the part of ``r`` outside the span of ``basis`` (orthonormal columns,
+    ``features.state_basis``), times N / (N - p): the projection of white noise on p directions keeps
+    p / N of its power, so this is unbiased for white noise and an upper bound on the noise whatever
+    the misfit (what the state's functions explain of a residual is misfit)."""
+    e = r - basis @ (basis.T @ r)
+    n, p = basis.shape
+    return float(np.mean(e * e) * n / (n - p))
+
+
 def record_noise(feat: RecordFeatures, a_sim, opt: DiagnosisOptions, spectra=None) -> tuple[float, np.ndarray]:
     """(noise power [(m/s^2)^2], noise PSD per Welch bin of ``feat.f_hz`` [(m/s^2)^2/Hz]) of one record
     against one model's seat acceleration ``a_sim`` (whole record); ``spectra``: its ``ModelSpectra``
@@ -129,6 +144,8 @@ def record_noise(feat: RecordFeatures, a_sim, opt: DiagnosisOptions, spectra=Non
         r = lowpass(r, feat.fs_hz, feat.recorded_hi_hz)
     inside = float(np.sum(psd[~out]) * feat.df_hz)
     bound = motion_binned_power(r, s, feat.fs_hz, opt) / median_share(psd[~out], feat.df_hz, opt.noise_window_s)
+    if feat.state_basis is not None:
+        bound = min(bound, state_unexplained_power(r, feat.state_basis))
     if inside > bound > 0:
         psd = np.where(out, psd, psd * (bound / inside))
         inside = bound
