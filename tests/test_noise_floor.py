@@ -227,3 +227,14 @@ def test_the_diagnosis_floor_is_the_seat_noise_put_in_and_a_perfect_model_is_non
     assert rep.verdict["effect"] == "none" and rep.baseline["gap_over_noise"] < DiagnosisOptions().none_ratio
     for row, rec, power in zip(rep.per_record, holdout, noise[len(case.train):]):
         assert row["noise_floor"] == pytest.approx(power / np.var(rec.seat_acc[K:]), rel=0.25)
+
+
+@pytest.mark.parametrize("effect", ["free_play", "stiction", "hysteresis"])
+def test_identify_still_flags_a_withheld_effect_that_acts_at_every_cycle(effect):
+    # incoherent with the model and present at every level of motion: the coherence and the motion bins
+    # alone took these for noise (free play 1.22, stiction 1.84); the measured state's functions explain
+    # them (4.0, 2.9, 9.4 on seed 0)
+    from tuner.datasets.blind import make_case
+    case = make_case(effect, 0.5, seed=0, train=("highway_65kmh", "gravel_50kmh"), holdout=(), duration_s=10.0)
+    _, _, _, m = _identify(case.train, case.truth_baseline)
+    assert m.misfit and m.ratio > MisfitOptions().misfit_ratio
