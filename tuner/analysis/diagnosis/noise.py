@@ -27,26 +27,38 @@ Per record and model (its simulated seat acceleration s against the measured m, 
    residual power plus its standard error (the lowest of several medians of one noise is low by about
    that), divided by the median's share of the mean for a noise of N(f)'s spectrum (``median_share``).
    N(f) is scaled down to that power.
+4. **Only what the measured state cannot explain.** A missing free play (at each zero crossing), a
+   friction or stiction (at each reversal) or a hysteresis acts at every level of motion, so step 3
+   passes it too (identify, withheld, seed 0: free play 1.22, stiction 1.84). But it is a function
+   of the state and sensor noise is not: with measured travel, the residual's part outside the span
+   of lagged nonlinear functions of the measured travel and velocity (``features.state_basis``: friction,
+   dead-zone, progressive and end-stop shapes, scaled by the record's own spreads), times N / (N - p)
+   (unbiased for white noise), bounds the noise power too. The seat accelerometer's noise does not
+   enter the travel channel, so the projection keeps it.
+
+The noise power is the lowest of steps 1 (with 2), 3 and 4; N(f) is scaled down to it.
 
 Measured (identify's ratio on two 10 s records, highway 65 and gravel 50 km/h, five free parameters,
-blind-case seeds 0-5; the white-floor estimate before -> this one): the exact model with 0.02 m/s^2 RMS
-of seat noise band-limited to 0.5-8 Hz 3.8-6.2 -> 0.99-1.15 (seed 0: 4.98 -> 1.05); with seat and base
-low-pass filtered at 40 Hz (4th-order Butterworth, zero phase) 5.3-7.9 -> 1.04-1.16 (seed 0: 5.03 ->
-1.04); with 0.5 % white noise only 1.35-1.83 -> 1.07-1.58; a withheld end stop (strength 0.5)
-38-287 -> 18-72, every one a misfit (above 2). Diagnosis: noise-free exact-model records with the
-same 0.5-8 Hz noise gave 'unexplained' at 277x the old floor, now 'none'; the compound tests' end stop
-+ stiction case, with step 3 taking only the quietest quarter of windows, let the stiction that was
-left after the end stop pass as noise (floor 0.0104 against the 3.9e-5 of the old estimate) and
-stopped at the end stop; with the bins the floor is 2.7e-5 and both are named.
+blind-case seeds 0-3; the white-floor estimate before -> this one): the exact model with 0.02 m/s^2 RMS
+of seat noise band-limited to 0.5-8 Hz 3.8-6.2 -> 1.17-1.40 (seed 0: 4.98 -> 1.17); with seat and base
+low-pass filtered at 40 Hz (4th-order Butterworth, zero phase) 5.3-7.9 -> 1.07-1.18 (seed 0: 5.03 ->
+1.07); with 0.5 % white noise only 1.35-1.83 -> 1.07-1.69; withheld effects at strength 0.5 all still
+misfits (above 2): end stop 38-287 -> 18-72, free play 9.2-12.8 -> 3.6-5.2, stiction 4.2-5.7 ->
+2.9-4.9, hysteresis 23-34 -> 7.1-11.8 (the before of the last three over seeds 0-1). Diagnosis:
+noise-free exact-model records with the same 0.5-8 Hz noise gave 'unexplained' at 277x the old
+floor, now 'none'; the compound tests' end stop + stiction case, with step 3 taking only the quietest
+quarter of windows, let the stiction left after the end stop pass as noise (floor 0.0104 against the
+3.9e-5 of the old estimate) and stopped at the end stop; now both are named (floor 2.7e-5).
 
-Limits. A misfit that acts alike at every level of motion and is not linear in the simulation passes
-all three steps and is counted as noise, as far as it is incoherent with s; the bins only bound it
-(the stiction left after an end stop above: 2.65x the floor it passes as, where 2 is the line; free
-play, stiction and Coulomb friction on the blind benchmark's baseline: within 2x of it, i.e. the
-baseline's estimate alone would say none). The
-coherence needs several segments: on records shorter than about 3 Welch segments the n / (n - 1)
-correction is large. A low-pass inside the seat's own band cannot be told from the seat's dynamics by
-its roll-off and is not detected.
+Limits. Step 4 needs measured travel: without it a misfit that acts alike at every level of motion
+and is not linear in the simulation is counted as noise as far as it is incoherent with s (steps 1-3
+only bound it). Its basis is a choice of shapes: a missing effect of another form (a frame mode, a
+payload resonance) is partly linear, hence coherent (step 1), but what is neither is noise to it. The
+projection removes p / N of white noise exactly, but more of a coloured noise that shares the basis's
+low frequencies (the coloured case above: 1.17-1.40 rather than 1.0). The coherence needs several
+segments: on records shorter than about 3 Welch segments the n / (n - 1) correction is large. A
+low-pass inside the seat's own band cannot be told from the seat's dynamics by its roll-off and is not
+detected.
 
 Which models (``noise_floors``): the per-record lowest estimate over the models given, which
 ``run.py`` makes the baseline and the verdict's own set (before the ladder the best single candidate,
@@ -92,9 +104,9 @@ def motion_binned_power(r, a_sim, fs: float, opt: DiagnosisOptions) -> float:
     bins of equal counts, by its variance in the window), the lowest of the bins' median mean squares
     of ``r`` plus its standard error (the mean square of ``r`` when the record holds fewer than 4
     windows per bin). Sensor noise is the same in every bin; a missing stop is largest where the seat
-    moves most, a missing friction where it moves least. Bins are made by the simulation, not the measurement, so they do not sort
-    the sensor noise. A median, not a mean: below the noise's mean by ``median_share`` (the caller
-    divides by it)."""
+    moves most, a missing friction where it moves least. Bins are made by the simulation, not the
+    measurement, so they do not sort the sensor noise. A median, not a mean: below the noise's mean
+    by ``median_share`` (the caller divides by it)."""
     n = max(2, int(round(opt.noise_window_s * fs)))
     n_bins = opt.noise_motion_bins
     starts = np.arange(0, max(0, r.size - n + 1), max(1, n // 2))

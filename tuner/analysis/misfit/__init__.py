@@ -11,7 +11,9 @@
    (sensor noise of any colour; the base accelerometer's reaches the residual through the model and is
    in it too), the residual itself above a recorder's low-pass (nothing measured to fit there), and at
    most the residual's typical power at the level of motion where it is least (a missing stop acts
-   where the seat moves most, a missing friction where it moves least, sensor noise everywhere). The
+   where the seat moves most, a missing friction where it moves least, sensor noise everywhere), and
+   at most what lagged nonlinear functions of the measured travel leave of it (free play, friction,
+   stiction: functions of the state, which sensor noise is not). The
    base accelerometer's share is reported beside it (its white noise of the density of the base's
    lowest band above ``noise_band_lo_hz``, one seeded realisation driven through the identified
    model). ratio = mean residual power / mean noise power [-], pooled over the analysed samples of
@@ -19,11 +21,13 @@
    weights each record by its measured variance instead); every record's own ratio is reported beside.
 2. **The rule.** The model misfits when the ratio exceeds ``misfit_ratio`` = the diagnosis's
    ``none_ratio`` (2): identify and diagnose draw the line at the same multiple of the noise floor
-   (diagnose on holdout records, identify on the records it fitted). A misfit that acts alike at
-   every level of motion and is not linear in the model's response can pass for noise
-   (``diagnosis.noise``'s limits). Exact-model records with 0.02 m/s^2 of noise in 0.5-8 Hz, or
-   low-pass filtered at 40 Hz, give 0.99-1.15 and 1.04-1.16 over six seeds (3.8-6.2 and 5.3-7.9, all
-   misfits, with the white floor from above 10 Hz it replaced), a withheld end stop 18-72 (38-287).
+   (diagnose on holdout records, identify on the records it fitted). Without measured travel, a misfit
+   that acts alike at every level of motion and is not linear in the model's response can pass for
+   noise (``diagnosis.noise``'s limits). Two 10 s records, seeds 0-3: exact-model records with
+   0.02 m/s^2 of noise in 0.5-8 Hz, or low-pass filtered at 40 Hz, give 1.17-1.40 and 1.07-1.18
+   (3.8-6.2 and 5.3-7.9, all misfits, with the white floor from above 10 Hz it replaced); withheld
+   effects at strength 0.5 stay misfits: end stop 18-72, free play 3.6-5.2, stiction 2.9-4.9,
+   hysteresis 7.1-11.8 (before: 38-287 over seeds 0-5; 9.2-12.8, 4.2-5.7, 23-34 over seeds 0-1).
 3. **Widened intervals** (``intervals.py``), only when it misfits. The naive Fisher interval takes
    sigma^2 (J^T J)^-1 with one sigma^2 for every sample: white residuals of one variance. A model
    error leaves a residual that is coloured (it follows the seat's dynamics) and larger on some
@@ -46,7 +50,8 @@
    What this cannot do: it is the spread of the estimate around the best fit of the wrong model
    (the pseudo-true value). The distance from there to the truth, the bias of the parameters that
    absorb the missing effect (K_s3 for a compliant payload, F_0 for stiction), is not in the
-   residual. On blind cases (``tuner.datasets.blind``, strength 0.5, two 20 s train records, 7
+   residual. On blind cases (measured with the white floor this check had before issue 31; not
+   measured again) (``tuner.datasets.blind``, strength 0.5, two 20 s train records, 7
    free parameters, 4-6 seeds per effect; every one flagged, no exact-model case flagged) the
    widened intervals covered the truth for 92 % of the bounded parameters with an end stop,
    61 % with payload compliance, 43-50 % with digressive damping, stiction or hysteresis (naive:

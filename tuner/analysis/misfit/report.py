@@ -177,6 +177,7 @@ class MisfitReport:
         out.append("")
         out.append("Noise floor: the part of the measured seat acceleration not coherent with the identified "
                    "model's, per frequency (the residual itself above a recorder's low-pass), at most the residual's "
-                   "power at the level of motion where it is least (as `tuner diagnose` estimates it); misfit when the residual power exceeds "
+                   "power at the level of motion where it is least, and at most what the measured travel's nonlinear "
+                   "functions leave of it (as `tuner diagnose` estimates it); misfit when the residual power exceeds "
                    f"{self.options.misfit_ratio:g} x the noise power (the diagnosis's none_ratio).")
         return "\n".join(out)
