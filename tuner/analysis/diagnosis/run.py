@@ -141,8 +141,9 @@ def _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend
     def floors_with(fits):
         """Noise floors from the baseline's and ``fits``' holdout sims (noise.py), never from every
         candidate tried: before the ladder with the best single candidate (the one rung 1 has to beat),
-        while climbing with the rungs' sets up to there, after it with the verdict's own set (the
-        ladder's last), so the floor does not move with how many candidates the search tried. Why not
+        while climbing the lower of that and the floor with the rungs' sets up to there (``ladder.climb``
+        keeps the lowest), after it with the verdict's own set (the ladder's last) alone, so the floor
+        does not move with how many candidates the search tried. Why not
         the baseline alone before the ladder: a missing effect that acts at every cycle (free play at
         each zero crossing, stiction at each reversal) passes noise.py's bounds, and the baseline's
         estimate alone put the blind benchmark's free play (seed 9002) and stiction (9005) cases
