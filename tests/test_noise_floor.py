@@ -180,30 +180,50 @@ def test_a_models_spectra_from_the_cross_spectrum_equal_the_direct_ones():
 
 
 def test_one_diagnosis_computes_each_records_measured_psds_once(monkeypatch, tmp_path):
+    # before features.py one such diagnosis made 56 Welch PSDs (noise floors per candidate, 'where',
+    # per-band gaps, the plots) and scipy's coherence the measured seat's again; now each record's
+    # seat, base and travel once, and each model's spectra on each record once
+    import hashlib
+
+    import tuner.analysis.diagnosis.features as features
+    import tuner.analysis.diagnosis.noise as noise
     import tuner.analysis.diagnosis.plots as plots
+    import tuner.analysis.diagnosis.where as where
     import tuner.signals.spectra as spectra
     from tuner.analysis.diagnosis import run_diagnosis
     from tuner.datasets.blind import make_case
     case = make_case("end_stop", 0.6, seed=42, duration_s=10.0)
-    measured = {r.name: np.asarray(r.seat_acc[K:]) for r in case.train + case.holdout}
-    measured |= {f"{r.name} base": np.asarray(r.base_acc[K:]) for r in case.train + case.holdout}
+    records = case.train + case.holdout
+    measured = {r.name: np.asarray(r.seat_acc[K:]) for r in records}
+    measured |= {f"{r.name} base": np.asarray(r.base_acc[K:]) for r in records}
     calls = {name: 0 for name in measured}
+    total = [0]
     real = spectra.welch_psd
 
     def counting(acc, *args, **kw):
+        total[0] += 1
         for name, seat in measured.items():
             if np.shape(acc) == seat.shape and np.array_equal(acc, seat):
                 calls[name] += 1
         return real(acc, *args, **kw)
     monkeypatch.setattr(spectra, "welch_psd", counting)
     monkeypatch.setattr(plots, "welch_psd", counting)
+    seen = []
+    real_ms = features.model_spectra
+
+    def counting_ms(feat, a_sim):
+        seen.append((feat.name, hashlib.sha1(np.ascontiguousarray(a_sim).tobytes()).hexdigest()))
+        return real_ms(feat, a_sim)
+    for mod in (features, noise, where):
+        monkeypatch.setattr(mod, "model_spectra", counting_ms)
     rep = run_diagnosis(case.train, case.holdout, seed=7, effects=("end_stop", "stiction"))
+    rep.plot(tmp_path)                                  # the plots read the diagnosis's spectra too
     assert rep.verdict["effect"] == "end_stop"        # a diagnosis with a rung: floors re-estimated, split checked
     for rec in case.holdout:                           # seat and base, once each
         assert calls[rec.name] == 1 and calls[f"{rec.name} base"] == 1, calls
     assert all(calls[r.name] <= 1 for r in case.train), calls      # the swapped split's floor reads train's
-    rep.plot(tmp_path)                                  # the plots read the diagnosis's features too
-    assert all(calls[r.name] == 1 for r in case.holdout), calls
+    assert total[0] <= 3 * len(records), total         # seat, base, travel per record: nothing else
+    assert seen and len(seen) == len(set(seen)), seen  # each model's spectra on each record once
 
 
 @pytest.mark.parametrize("band", [None, (0.5, 8.0)])
