@@ -144,8 +144,11 @@ def test_identify_calls_no_misfit_on_exact_model_records_with_coloured_seat_nois
     for rec, w in zip(m.records, white):                # the floor is the noise put in: 0.02 coloured + white
         assert np.sqrt(rec.noise_power) == pytest.approx(np.sqrt(0.02 ** 2 + w ** 2), rel=0.2)
     fit = dict(zip(prob.names, x))
-    for name in ("K_s3", "F_0"):                         # the fit itself is of the truth, within 2 %
+    time = ident.to_dict()["time"]
+    for name in ("K_s3", "F_0"):                         # the fit is of the truth, inside its (naive) interval
+        j = prob.names.index(name)
         assert fit[name] == pytest.approx(case.truth_baseline[name], rel=0.02)
+        assert time["ci_lower"][j] <= case.truth_baseline[name] <= time["ci_upper"][j]
 
 
 def test_identify_calls_no_misfit_on_exact_model_records_low_passed_at_40_hz():
@@ -158,7 +161,9 @@ def test_identify_calls_no_misfit_on_exact_model_records_low_passed_at_40_hz():
     assert m.ratio <= MisfitOptions().misfit_ratio and not m.misfit
     assert m.intervals == {}
     fit = dict(zip(prob.names, x))
-    for name in ("K_s3", "F_0"):    # the fit against filtered records is biased (the model is not filtered)
+    # the fit against filtered records is biased by 1-3 % (the model's output is not filtered), and its
+    # naive intervals miss the truth: no misfit check can see that, the residual is at the noise
+    for name in ("K_s3", "F_0"):
         assert fit[name] == pytest.approx(case.truth_baseline[name], rel=0.05)
 
 
