@@ -3,9 +3,12 @@
 ``record_features(rec, fs, k, opt)`` -> ``RecordFeatures``: the measured seat and base Welch PSDs
 (one segment rule, ``signals.segment_s``), band means and powers of the measured seat, its variance
 after the skip, its Wk weighted RMS, the low-passed measured travel and its velocity, the travel
-sensor's noise density and the records' recorded bandwidth (``recorded_hi_hz``, the noise
-estimator's input: see ``noise.py``). Before this module the holdout's spectra were computed about
-seven times along one diagnosis (noise floor, 'where', per-band gaps, coherence).
+sensor's noise density, and the noise estimator's inputs (``noise.py``): the records' recorded
+bandwidth (``recorded_hi_hz``), the equivalent number of independent Welch segments and the
+orthonormal basis of the measured state's nonlinear functions (``state_basis``). Before this module
+one small diagnosis (2 + 2 records of 10 s, one rung) made 56 Welch PSDs (noise floors per
+candidate, 'where', per-band gaps, plots) and scipy's coherence the measured seat's PSD again; now 3
+per record (seat, base, travel).
 
 What depends on a model (its simulated seat acceleration) stays per model: ``ModelSpectra`` holds a
 simulation's auto-PSD and its cross-PSD with the measured seat, from which the residual PSD follows
