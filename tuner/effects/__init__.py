@@ -30,15 +30,21 @@ for _m in _MODULES:
 NONE: Effect = importlib.import_module(f"{__name__}.none").EFFECT
 EFFECT_NAMES = tuple(EFFECTS)
 
+# The form-free shapes (``tuner.effects.shapes``): found by name, offered by ``candidates_for`` when named,
+# but not among EFFECT_NAMES, the default candidates, until their time in a diagnosis is wired and measured.
+# FORM_FREE: the names a diagnosis switch would add.
+from .shapes import SHAPE_EFFECTS  # noqa: E402  (the shapes' modules import .base, loaded above)
+FORM_FREE = tuple(SHAPE_EFFECTS)
+
 
 def get_effect(name: str) -> Effect:
     """An effect by name ('none' is the baseline alone)."""
     if name == NONE.name:
         return NONE
     try:
-        return EFFECTS[name]
+        return EFFECTS[name] if name in EFFECTS else SHAPE_EFFECTS[name]
     except KeyError:
-        raise ValueError(f"unknown effect {name!r}; choose from {', '.join(EFFECT_NAMES)}") from None
+        raise ValueError(f"unknown effect {name!r}; choose from {', '.join(EFFECT_NAMES + FORM_FREE)}") from None
 
 
 def candidates_for(baseline: Baseline | str, names=None) -> tuple[list[Effect], dict]:
@@ -58,5 +64,5 @@ def candidates_for(baseline: Baseline | str, names=None) -> tuple[list[Effect], 
     return ok, skipped
 
 
-__all__ = ["BASELINES", "Baseline", "EFFECTS", "EFFECT_NAMES", "Effect", "EffectParameter", "NONE",
+__all__ = ["BASELINES", "Baseline", "EFFECTS", "EFFECT_NAMES", "Effect", "EffectParameter", "FORM_FREE", "NONE",
            "candidates_for", "get_baseline", "get_effect"]

@@ -33,6 +33,7 @@ and hook, and its name in ``tuner.effects._MODULES``.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -49,6 +50,15 @@ def stribeck_decay(v, v_stribeck):
     the Gaussian Stribeck curve of ``stiction`` and of ``coulomb_friction``'s peak."""
     r = v / v_stribeck
     return np.exp(-r * r)
+
+@nb.njit(inline="always")
+def smooth_hinge(u, knot, width):
+    """max(u - knot, 0) smoothed over ``width`` (sqrt, no branch), less its value at u = 0: the basis of
+    the form-free shapes (``tuner.effects.shapes.knots``); here so that the kernel cache's hash of this
+    module covers it."""
+    d = u - knot
+    return 0.5 * (d + math.sqrt(d * d + width * width)) - 0.5 * (-knot + math.sqrt(knot * knot + width * width))
+
 
 STAGES = ("none", "deflection", "chain_rate", "force", "pan", "base")
 STRUCTURAL = ("pan", "base")          # at most one effect each in a combination
@@ -134,6 +144,12 @@ class Effect(HasParameters):
     reading: Callable | None = None
     place: str = ""                 # where in the chain it acts (``tuner.effects.shapes.reading.PLACES``)
     read_shape: Callable | None = None   # read_shape(values, baseline, context) -> ShapeReading (shapes/)
+    # form-free shapes (``tuner.effects.shapes``): ``penalty(eff_si) -> (N, P)`` roughness rows the fit adds
+    # to its residual, times sqrt(EffectProblem.penalty_strength); ``references(records, simulated_travel)
+    # -> {parameter: SI}`` the data references the shape's knots sit at, held fixed during a fit
+    # (EffectProblem.fixed_effect)
+    penalty: Callable | None = None
+    references: Callable | None = None
 
     def __post_init__(self):
         from .shapes.reading import PLACES

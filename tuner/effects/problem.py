@@ -9,7 +9,9 @@ log-scaled parameters (spans of a decade or more), the SI value otherwise; ``to_
 Objective: the normalised time-domain residual of the seat acceleration [-], averaged over the
 records, after a start-up transient of ``skip_s`` (``tuner.problems.objectives.TimeResidual``):
 J = mean_r sum_t (a_sim - a_meas)^2 / sum_t (a_meas - mean)^2. A time-domain residual pins the
-parameters (one RMS number per record does not: see the identifiability report).
+parameters (one RMS number per record does not: see the identifiability report). A form-free shape
+(``tuner.effects.shapes``) adds its ``penalty`` rows times sqrt(``penalty_strength``) to the residual
+vector, so the objective is then J + strength * |penalty|^2 (score held-out data at strength 0).
 
 ``fit`` = optional GA (the Table 2 island GA of ``tuner.solvers``) for a global start, then a
 bounded Gauss-Newton / Levenberg-Marquardt polish (``tuner.solvers.least_squares``, the same
@@ -60,6 +62,10 @@ class EffectProblem(ParameterSpace):
     records: tuple
     skip_s: float = 1.0
     fixed_baseline: dict = field(default_factory=dict)   # baseline parameters pinned (SI) instead of free
+    # effect parameters held (SI) instead of free: a form-free shape's data references (its knots'
+    # reach, ``Effect.references``), measured on the train records and never fitted
+    fixed_effect: dict = field(default_factory=dict)
+    penalty_strength: float = 0.0     # weight of the effect's ``penalty`` rows (0: none; ``shapes.freedom``)
     objective_name = "time_residual"
     objective_unit = "-"
     constraints = ()
@@ -71,7 +77,8 @@ class EffectProblem(ParameterSpace):
     def coordinates(self) -> tuple:
         coords = [Coordinate(p.name, p.unit, p.lower, p.upper, p.initial, p.name in self.baseline.log_scaled)
                   for p in self.baseline.free if p.name not in self.fixed_baseline]
-        coords += [Coordinate(p.name, p.unit, p.lower, p.upper, p.default, p.log) for p in self.effect.parameters]
+        coords += [Coordinate(p.name, p.unit, p.lower, p.upper, p.default, p.log) for p in self.effect.parameters
+                   if p.name not in self.fixed_effect]
         return tuple(coords)
 
     @property
@@ -86,19 +93,30 @@ class EffectProblem(ParameterSpace):
 
     @property
     def n_effect(self) -> int:
-        return self.effect.n_params
+        """The effect's FREE parameters (its fixed ones, ``fixed_effect``, are no coordinates)."""
+        return self.effect.n_params - len(self.fixed_effect)
+
+    def __post_init__(self):
+        unknown = set(self.fixed_effect) - set(self.effect.names)
+        if unknown:
+            raise ValueError(f"fixed_effect names {sorted(unknown)}, not parameters of {self.effect.name}")
+        if self.penalty_strength and getattr(self.effect, "penalty", None) is None:
+            raise ValueError(f"{self.effect.name} has no penalty to weight (penalty_strength {self.penalty_strength})")
 
     def with_records(self, records) -> "EffectProblem":
-        return EffectProblem(self.baseline, self.effect, tuple(records), self.skip_s, dict(self.fixed_baseline))
+        return replace(self, records=tuple(records), fixed_baseline=dict(self.fixed_baseline),
+                       fixed_effect=dict(self.fixed_effect))
 
     def to_search(self, baseline_si: dict, effect_si=None) -> np.ndarray:
         """A point in search coordinates from baseline values {name: SI} and effect values (SI, in order)."""
         eff = self.effect.default_values() if effect_si is None else np.asarray(effect_si, dtype=float)
+        eff = [e for e, n in zip(eff, self.effect.names) if n not in self.fixed_effect]
         vals = [baseline_si[c.name] for c in self.coordinates[:len(self.coordinates) - self.n_effect]] + list(eff)
         return np.array([float(c.to_search(v)) for c, v in zip(self.coordinates, vals)])
 
     def to_si(self, X) -> tuple[np.ndarray, np.ndarray]:
-        """(N, n_free) search coordinates -> ((N, n) baseline in ``baseline.names`` order, (N, n_effect))."""
+        """(N, n_free) search coordinates -> ((N, n) baseline in ``baseline.names`` order, (N,
+        effect.n_params): all the effect's parameters, the fixed ones at their ``fixed_effect`` values)."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
         coords = self.coordinates
         si = np.column_stack([c.to_si(X[:, j]) for j, c in enumerate(coords)]) if coords else np.zeros((len(X), 0))
@@ -112,7 +130,13 @@ class EffectProblem(ParameterSpace):
                 full[:, j] = self.fixed_baseline[name]
         for j, name in enumerate(names):
             full[:, all_names.index(name)] = free_base[:, j]
-        return full, si[:, nb:]
+        if not self.fixed_effect:
+            return full, si[:, nb:]
+        eff = np.empty((len(X), self.effect.n_params))
+        free = iter(range(nb, si.shape[1]))
+        for j, name in enumerate(self.effect.names):
+            eff[:, j] = self.fixed_effect[name] if name in self.fixed_effect else si[:, next(free)]
+        return full, eff
 
     def as_dicts(self, x) -> tuple[dict, dict]:
         """({baseline name: SI} for all the baseline's parameters, {effect name: SI}) of one point."""
@@ -169,6 +193,9 @@ class EffectProblem(ParameterSpace):
             bad = sim["_unstable"] | ~np.all(np.isfinite(res), axis=1)
             failed |= bad
             pieces.append(res)
+        if self.penalty_strength:
+            # the shape's roughness as extra residual rows (a penalised least squares the polish solves as it is)
+            pieces.append(np.sqrt(self.penalty_strength) * self.effect.penalty(self.to_si(X)[1]))
         R = np.concatenate(pieces, axis=1)
         if failed.any():
             R[failed] = np.sqrt(FAILED_RESIDUAL / R.shape[1])

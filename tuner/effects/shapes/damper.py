@@ -1,0 +1,128 @@
+"""A form-free damper: an extra force against the relative velocity v, a sum of smoothed hinges (``knots``).
+
+    F(v) = sum_j c_j H(v - s_j V) - sum_j d_j H(-v - s_j V),      s = SHARES, V = velocity_reference_m_s
+
+c_j [N s/m]: the damping-rate change at knot s_j V in rebound (v > 0), d_j in compression (v < 0):
+negative beyond a knot is a blow-off (digressive valve), positive a progressive one (orifice), and
+the sides differ freely (asymmetry). V is the reach of the train records' travel rate
+(``knots.reference_from_records``), fixed during the fit. Acts in parallel with the baseline's
+damping (a force-stage effect: C_s v, and 001's damper chain in series with its bushings).
+Read back as the total damping force (``damping_force``): C_s v plus the chain's steady-state force
+C_1 v (rebound) / C_2 v (compression) -- at constant velocity the bushing deflection settles at
+y = C v / K_b and carries C v; the chain's bushing lag (the force's phase at speed) is not in a
+force-velocity curve -- plus F(v).
+
+Why these shares (0, 0.15, 0.3, 0.6 of the reach), denser at low speed than the spring's: a seat's
+relative velocity is concentrated at low speed (median ~ a quarter of the reach, measured on
+tuner.datasets.blind's roads), and valves blow off at a few cm/s (Dixon, "The Shock Absorber
+Handbook", Ch. 5-6), so the knots sit where both the data and the knees are.
+Off: all c_j = d_j = 0 (F = 0 exactly, whatever V).
+"""
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from ..base import Effect, EffectParameter
+from ..base import smooth_hinge as hinge
+from .knots import shape_force, steepest_added_rate
+from .main_spring import sentence
+from .reading import Curve, ShapeReading, classify_curve, curve_grid
+
+NAME = "damper_shape"
+SHARES = (0.0, 0.15, 0.3, 0.6)
+_, S1, S2, S3 = SHARES          # numba reads module globals as constants
+KNEE_WIDTH_SHARE = 0.04         # each hinge smoothed over this share of the reach (~1.5 cm/s)
+C_REF_N_S_PER_M = 1e3           # a seat damper's rate: the penalty's unit
+REFERENCE = "velocity_reference_m_s"
+_SIDES = (("rebound", "p"), ("compression", "n"))
+PARAMETERS = (EffectParameter(REFERENCE, "m/s", 0.3, 0.01, 3.0, 0.3,
+                              "the train records' reach in travel rate (fixed during a fit: knots at shares of it)",
+                              truth=(0.3, 0.3)),) + tuple(
+    EffectParameter(f"c_{tag}{j}_N_s_per_m", "N s/m", 0.0, -2e3, 5e3, 0.0,
+                    f"{side} damping-rate change beyond {s:g} of the reach", truth=(0.0, 0.0))
+    for side, tag in _SIDES for j, s in enumerate(SHARES))
+COEFFICIENTS = tuple(p.name for p in PARAMETERS[1:])
+
+
+@nb.njit(inline="always")
+def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, ref, p0, p1, p2, p3, n0, n1, n2, n3):
+    w = KNEE_WIDTH_SHARE * ref
+    k1, k2, k3 = S1 * ref, S2 * ref, S3 * ref
+    f = (p0 * hinge(v, 0.0, w) + p1 * hinge(v, k1, w) + p2 * hinge(v, k2, w) + p3 * hinge(v, k3, w)
+         - n0 * hinge(-v, 0.0, w) - n1 * hinge(-v, k1, w) - n2 * hinge(-v, k2, w) - n3 * hinge(-v, k3, w))
+    return (f,)
+
+
+def fastest_rate(coef, eff, fscale):
+    """The steepest damping the shape can add anywhere (the largest partial sum of a side's changes),
+    with the baseline's C_s, over the mass; the spring mode as the baseline's estimate has it."""
+    inv_m, k_s1, k_b, c_s = coef[:, 0], coef[:, 1], coef[:, 3], coef[:, 4]
+    return np.sqrt(np.abs(k_s1 + k_b) * inv_m) + (c_s + steepest_added_rate(eff[:, 1:])) * inv_m
+
+
+def penalty(eff_si) -> np.ndarray:
+    """(N, 9) effect values -> (N, 8) rows: the damping-rate changes over C_REF (a ridge, as the spring's)."""
+    return np.atleast_2d(np.asarray(eff_si, dtype=float))[:, 1:] / C_REF_N_S_PER_M
+
+
+def references(records, simulated_travel=None) -> dict:
+    """The fixed values for a fit on ``records``: the travel-rate reach (``knots.reference_from_records``)."""
+    from .knots import reference_from_records
+    return {REFERENCE: reference_from_records(records, "travel_rate", simulated_travel)}
+
+
+def damping_force(v, values: dict, baseline: dict):
+    """(total, baseline) damper force [N] at relative velocities ``v`` [m/s]: C_s v, the chain's
+    steady-state C_1 v / C_2 v where it carries force (K_b > 0; seat_linear's chain carries none), and
+    the shape's F(v)."""
+    v = np.asarray(v, dtype=float)
+    base = baseline.get("C_s", 0.0) * v
+    if baseline.get("K_b", 0.0) > 0:
+        base = base + np.where(v >= 0, baseline.get("C_1", 0.0), baseline.get("C_2", 0.0)) * v
+    n = len(SHARES)
+    c = [values[k] for k in COEFFICIENTS]
+    return base + shape_force(v, values[REFERENCE], SHARES, KNEE_WIDTH_SHARE, c[:n], c[n:]), base
+
+
+def _speed(value_m_s: float) -> str:
+    return f"{value_m_s:.2g} m/s"
+
+
+def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
+    """The total damper force over +-``context["velocity_max_m_s"]`` (the records' largest |travel
+    rate|; default the reference) classified and said ("compression blows off above 0.05 m/s ...")."""
+    top = float(context.get("velocity_max_m_s") or values[REFERENCE])
+    v = curve_grid(top)
+    force, base = damping_force(v, values, baseline)
+    shape, numbers = classify_curve(v, force, against="velocity")
+    numbers["velocity_max_m_s"] = top
+    curve = Curve("velocity", "m/s", tuple(map(float, v)), tuple(map(float, force)), tuple(map(float, base)))
+    return ShapeReading("damper", shape, damper_sentence(shape, numbers, top, v, force), (curve,), numbers)
+
+
+def damper_sentence(shape: str, n: dict, top: float, v, force) -> str:
+    """A damper's reading: a blow-off side is named with the speed beyond which its rate has fallen
+    (where a fifth of the side's fall is reached), else as ``main_spring.sentence`` reads curves."""
+    from .reading import rates
+    k = rates(v, force)
+    parts = []
+    for side, sign in (("rebound", 1.0), ("compression", -1.0)):
+        ratio = n["ratio_positive"] if sign > 0 else n["ratio_negative"]
+        if ratio <= 1.0 / 1.5 or (shape in ("softening", "asymmetric") and ratio < 0.9):
+            sel = np.sign(v) == sign
+            s, ks = np.abs(v[sel]), k[sel]
+            order = np.argsort(s)
+            s, ks = s[order], ks[order]
+            drop = np.maximum.accumulate(ks[0] - ks)          # how far the rate has fallen from low speed
+            knee = float(np.interp(0.2 * drop[-1], drop, s)) if drop[-1] > 0 else float("nan")
+            parts.append(f"{side} blows off above {_speed(knee)} (rate x{ratio:.2g} at {_speed(top)})")
+    if parts:
+        return "the damper: " + "; ".join(parts)
+    return sentence("damper", shape, n, top, _speed, "relative velocity")
+
+
+EFFECT = Effect(NAME, "form-free damper (hinges in relative velocity at shares of the records' reach)", PARAMETERS,
+                (), "force", hook, __name__, fastest_rate, requires=("C_s",),
+                regime_hint="relative velocity (wherever the damping rate changes)", place="damper",
+                read_shape=read_shape, penalty=penalty, references=references)

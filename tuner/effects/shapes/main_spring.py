@@ -1,0 +1,124 @@
+"""A form-free main spring: an extra force against the travel x, a sum of smoothed hinges (``knots``).
+
+    F(x) = sum_j a_j H(x - s_j X) - sum_j b_j H(-x - s_j X),      s = SHARES, X = travel_reference_m
+
+a_j [N/m]: the rate change at knot s_j X in rebound (x > 0), b_j in compression (x < 0); positive
+hardens, negative softens. X is the reach of the train records' travel (``knots.reference_from_records``),
+fixed during the fit, so the knots follow the data. The fit is regularised (``penalty``: a ridge on
+the rate changes against a seat spring's rate) with the strength chosen on held-out data
+(``freedom``), and read back as the total spring force K_s1 x + K_s3 x^3 + F(x) (``read_shape``).
+
+Why hinges with a knot at zero: a knot at 0 with different a_0, b_0 is a rate that differs by side
+(asymmetry at small travel); equal a_0 = b_0 is a change of K_s1, which the baseline holds too, and
+the ridge keeps the shape from taking it (the baseline's own parameter is not penalised). Four knots
+a side (0, 0.3, 0.6, 0.9 of the reach) resolve a knee to about a third of the reach and keep the
+candidate at 8 fitted parameters (each one more simulated row in every Jacobian).
+Off: all a_j = b_j = 0 (F = 0 exactly, whatever X).
+"""
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from ..base import Effect, EffectParameter
+from ..base import smooth_hinge as hinge
+from .knots import shape_force, steepest_added_rate
+from .reading import Curve, ShapeReading, classify_curve, curve_grid, mm
+
+NAME = "main_spring_shape"
+SHARES = (0.0, 0.3, 0.6, 0.9)
+_, S1, S2, S3 = SHARES          # numba reads module globals as constants
+KNEE_WIDTH_SHARE = 0.08         # each hinge smoothed over this share of the reach (a knee over ~1.5 mm)
+K_REF_N_PER_M = 1e4          # a seat main spring's rate: the penalty's unit (a rate change of K_REF costs 1)
+REFERENCE = "travel_reference_m"
+_SIDES = (("rebound", "p"), ("compression", "n"))
+PARAMETERS = (EffectParameter(REFERENCE, "m", 0.02, 1e-3, 0.2, 0.02,
+                              "the train records' reach in travel (fixed during a fit: knots at shares of it)",
+                              truth=(0.02, 0.02)),) + tuple(
+    EffectParameter(f"k_{tag}{j}_N_per_m", "N/m", 0.0, -2e4, 3e5, 0.0,
+                    f"{side} rate change beyond {s:g} of the reach", truth=(0.0, 0.0))
+    for side, tag in _SIDES for j, s in enumerate(SHARES))
+COEFFICIENTS = tuple(p.name for p in PARAMETERS[1:])
+
+
+@nb.njit(inline="always")
+def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, ref, p0, p1, p2, p3, n0, n1, n2, n3):
+    w = KNEE_WIDTH_SHARE * ref
+    k1, k2, k3 = S1 * ref, S2 * ref, S3 * ref
+    f = (p0 * hinge(x, 0.0, w) + p1 * hinge(x, k1, w) + p2 * hinge(x, k2, w) + p3 * hinge(x, k3, w)
+         - n0 * hinge(-x, 0.0, w) - n1 * hinge(-x, k1, w) - n2 * hinge(-x, k2, w) - n3 * hinge(-x, k3, w))
+    return (f,)
+
+
+def fastest_rate(coef, eff, fscale):
+    """The stiffest tangent rate the spring can have anywhere: K_s1 + K_b plus the largest partial sum of
+    a side's rate changes (the cubic's rate is the baseline's own estimate's business)."""
+    inv_m, k_s1, k_b, c_s = coef[:, 0], coef[:, 1], coef[:, 3], coef[:, 4]
+    rate = k_s1 + k_b + steepest_added_rate(eff[:, 1:])
+    return np.sqrt(np.abs(rate) * inv_m) + c_s * inv_m
+
+
+def penalty(eff_si) -> np.ndarray:
+    """(N, 9) effect values -> (N, 8) penalty rows: the rate changes over K_REF (a ridge: every change
+    of the spring's shape must be paid for by the data; a linear truth keeps all of them near 0)."""
+    return np.atleast_2d(np.asarray(eff_si, dtype=float))[:, 1:] / K_REF_N_PER_M
+
+
+def references(records, simulated_travel=None) -> dict:
+    """The fixed values for a fit on ``records``: the travel reach (``knots.reference_from_records``)."""
+    from .knots import reference_from_records
+    return {REFERENCE: reference_from_records(records, "travel", simulated_travel)}
+
+
+def spring_force(x, values: dict, baseline: dict):
+    """(total, baseline) main spring force [N] at travels ``x`` [m]."""
+    x = np.asarray(x, dtype=float)
+    base = baseline.get("K_s1", 0.0) * x + baseline.get("K_s3", 0.0) * x ** 3
+    n = len(SHARES)
+    c = [values[k] for k in COEFFICIENTS]
+    return base + shape_force(x, values[REFERENCE], SHARES, KNEE_WIDTH_SHARE, c[:n], c[n:]), base
+
+
+def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
+    """The total spring force over +-``context["travel_max_m"]`` (the records' largest |travel|; default
+    the reference) classified (``reading.classify_curve``) and said with the knee and rate ratios."""
+    top = float(context.get("travel_max_m") or values[REFERENCE])
+    x = curve_grid(top)
+    force, base = spring_force(x, values, baseline)
+    shape, numbers = classify_curve(x, force)
+    numbers["travel_max_m"] = top
+    curve = Curve("deflection", "m", tuple(map(float, x)), tuple(map(float, force)), tuple(map(float, base)))
+    return ShapeReading("main_spring", shape, sentence("main spring", shape, numbers, top, mm, "travel"),
+                        (curve,), numbers)
+
+
+def sentence(what: str, shape: str, n: dict, top: float, fmt, against: str) -> str:
+    """The reading in words with the classifier's numbers, e.g. "the main spring hardens symmetrically
+    beyond +-12 mm (rate x3 at 20 mm)". ``fmt`` formats a position (mm, m/s)."""
+    rp, rn = n.get("ratio_positive", 1.0), n.get("ratio_negative", 1.0)
+    kp, kn = n.get("knee_positive", float("nan")), n.get("knee_negative", float("nan"))
+    at = f"at {fmt(top)}"
+    pos, neg = ("rebound", "compression")
+    if shape == "linear":
+        return f"the {what} is linear over +-{fmt(top)} of {against} (rate {n['rate_middle']:.3g} at the middle)"
+    if shape in ("hardening", "knee"):
+        how = "hardens symmetrically" if shape == "hardening" else "hardens sharply (a knee)"
+        return (f"the {what} {how} beyond +-{fmt(0.5 * (kp + kn))} "
+                f"(rate x{0.5 * (rp + rn):.2g} {at})")
+    if shape == "softening":
+        return f"the {what} softens beyond +-{fmt(top * 0.2)} (rate x{0.5 * (rp + rn):.2g} {at})"
+    if shape == "dead_zone":
+        return f"the {what} has a dead zone: next to no rate within +-{fmt(0.5 * (kp + kn))}"
+    if shape == "asymmetric":
+        side, other = (pos, neg) if abs(np.log(max(rp, 1e-9))) >= abs(np.log(max(rn, 1e-9))) else (neg, pos)
+        r, k = (rp, kp) if side == pos else (rn, kn)
+        change = "hardens" if r > 1 else "softens"
+        where = f" beyond {fmt(k)}" if np.isfinite(k) and r > 1 else ""
+        return (f"the {what} is asymmetric: it {change} in {side}{where} (rate x{r:.2g} {at}), "
+                f"x{(rn if side == pos else rp):.2g} in {other}")
+    return f"the {what} reads {shape}"
+
+
+EFFECT = Effect(NAME, "form-free main spring (hinges in travel at shares of the records' reach)", PARAMETERS, (),
+                "force", hook, __name__, fastest_rate, regime_hint="travel (wherever the spring's rate changes)",
+                place="main_spring", read_shape=read_shape, penalty=penalty, references=references)
