@@ -28,6 +28,10 @@ def fit_candidate(base, effect, train, holdout, baseline_fit, seed_key, seed, op
     # threads do (the same digits whichever backend fits it); kept, not restored: OpenBLAS's limit is
     # process-wide and the worker's other threads may be fitting
     single_blas_thread()
+    if added is None and getattr(effect, "penalty", None) is not None:
+        # a form-free shape (tuner.effects.shapes): knots at the data's reach, strength chosen on held-out train
+        from ...effects.shapes.freedom import fit_shape_candidate
+        return fit_shape_candidate(base, effect, train, holdout, baseline_fit, seed, opt)
     t0 = time.perf_counter()
     problem = EffectProblem(base, effect, tuple(train), opt.skip_s)
     n_new = effect.n_params if added is None else added.n_params

@@ -27,7 +27,7 @@ from ..base import Effect, EffectParameter
 from ..base import smooth_hinge as hinge
 from .knots import shape_force, steepest_added_rate
 from .main_spring import sentence
-from .reading import Curve, ShapeReading, classify_curve, curve_grid
+from .reading import RATE_CHANGE, SIDE_RATIO, Curve, ShapeReading, classify_curve, curve_grid
 
 NAME = "damper_shape"
 SHARES = (0.0, 0.15, 0.3, 0.6)
@@ -101,25 +101,53 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     return ShapeReading("damper", shape, damper_sentence(shape, numbers, top, v, force), (curve,), numbers)
 
 
-def damper_sentence(shape: str, n: dict, top: float, v, force) -> str:
-    """A damper's reading: a blow-off side is named with the speed beyond which its rate has fallen
-    (where a fifth of the side's fall is reached), else as ``main_spring.sentence`` reads curves."""
+FALL = RATE_CHANGE  # a side's end rate below its own peak rate over this: the side blows off
+PEAK_SHARE = 0.5    # where a blow-off's peak rate is looked for: the lower half of the speed range
+
+
+def side_rates(v, force, sign):
+    """(speeds |v| of one side, increasing; the tangent rates there [N s/m])."""
     from .reading import rates
     k = rates(v, force)
+    sel = np.sign(v) == sign
+    s, ks = np.abs(v[sel]), k[sel]
+    order = np.argsort(s)
+    return s[order], ks[order]
+
+
+def blow_off(s, ks, top: float):
+    """(knee speed [m/s], end rate over peak rate) of one side whose rate falls from a peak in the lower
+    half of the range by FALL or more, else None. The knee: where a fifth of the fall is reached
+    beyond the peak (as ``reading.classify_curve`` reads a rise)."""
+    low = s <= PEAK_SHARE * top
+    i = int(np.argmax(np.where(low, ks, -np.inf)))
+    peak, end = float(ks[i]), float(np.mean(ks[s >= 0.8 * top]))
+    if not (peak > 0 and end <= peak / FALL):
+        return None
+    fall = np.maximum.accumulate(peak - ks[i:])
+    return float(np.interp(0.2 * fall[-1], fall, s[i:])), end / peak
+
+
+def damper_sentence(shape: str, n: dict, top: float, v, force) -> str:
+    """A damper's reading in words: each side that blows off with its knee speed and how far its rate
+    falls, a side that is progressive, and which side damps more at the top of the range, e.g. "the
+    damper: compression blows off above 0.043 m/s (its rate x0.43 beyond); rebound damps 2.5x
+    compression at 0.56 m/s"; else as ``main_spring.sentence`` reads curves."""
     parts = []
-    for side, sign in (("rebound", 1.0), ("compression", -1.0)):
-        ratio = n["ratio_positive"] if sign > 0 else n["ratio_negative"]
-        if ratio <= 1.0 / 1.5 or (shape in ("softening", "asymmetric") and ratio < 0.9):
-            sel = np.sign(v) == sign
-            s, ks = np.abs(v[sel]), k[sel]
-            order = np.argsort(s)
-            s, ks = s[order], ks[order]
-            drop = np.maximum.accumulate(ks[0] - ks)          # how far the rate has fallen from low speed
-            knee = float(np.interp(0.2 * drop[-1], drop, s)) if drop[-1] > 0 else float("nan")
-            parts.append(f"{side} blows off above {_speed(knee)} (rate x{ratio:.2g} at {_speed(top)})")
-    if parts:
+    for side, sign, ratio in (("rebound", 1.0, n["ratio_positive"]), ("compression", -1.0, n["ratio_negative"])):
+        s, ks = side_rates(v, force, sign)
+        b = blow_off(s, ks, top)
+        if b is not None:
+            parts.append(f"{side} blows off above {_speed(b[0])} (its rate x{b[1]:.2g} beyond)")
+        elif ratio >= FALL:
+            parts.append(f"{side} is progressive (rate x{ratio:.2g} at {_speed(top)})")
+    k_p, k_n = n["rate_positive"], n["rate_negative"]
+    if min(k_p, k_n) > 0 and max(k_p, k_n) / min(k_p, k_n) >= SIDE_RATIO:
+        more, less, r = ("rebound", "compression", k_p / k_n) if k_p > k_n else ("compression", "rebound", k_n / k_p)
+        parts.append(f"{more} damps {r:.2g}x {less} at {_speed(top)}")
+    if parts and shape != "stick_slip":
         return "the damper: " + "; ".join(parts)
-    return sentence("damper", shape, n, top, _speed, "relative velocity")
+    return sentence("damper", shape, n, top, _speed, "relative velocity", "N s/m")
 
 
 EFFECT = Effect(NAME, "form-free damper (hinges in relative velocity at shares of the records' reach)", PARAMETERS,

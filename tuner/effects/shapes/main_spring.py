@@ -92,15 +92,15 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
                         (curve,), numbers)
 
 
-def sentence(what: str, shape: str, n: dict, top: float, fmt, against: str) -> str:
+def sentence(what: str, shape: str, n: dict, top: float, fmt, against: str, rate_unit: str = "N/m") -> str:
     """The reading in words with the classifier's numbers, e.g. "the main spring hardens symmetrically
-    beyond +-12 mm (rate x3 at 20 mm)". ``fmt`` formats a position (mm, m/s)."""
+    beyond +-12 mm (rate x3 at 20 mm)". ``fmt`` formats a position (mm, m/s); ``rate_unit``: the rates'."""
     rp, rn = n.get("ratio_positive", 1.0), n.get("ratio_negative", 1.0)
     kp, kn = n.get("knee_positive", float("nan")), n.get("knee_negative", float("nan"))
     at = f"at {fmt(top)}"
     pos, neg = ("rebound", "compression")
     if shape == "linear":
-        return f"the {what} is linear over +-{fmt(top)} of {against} (rate {n['rate_middle']:.3g} at the middle)"
+        return f"the {what} is linear over +-{fmt(top)} of {against} (rate {n['rate_middle']:.3g} {rate_unit})"
     if shape in ("hardening", "knee"):
         how = "hardens symmetrically" if shape == "hardening" else "hardens sharply (a knee)"
         return (f"the {what} {how} beyond +-{fmt(0.5 * (kp + kn))} "

@@ -1,0 +1,182 @@
+"""The form-free main spring and damper shapes (``tuner.effects.shapes.main_spring`` / ``damper``):
+off is the baseline bit for bit; fitted to records of library effects (another form: stops, a gas-law
+spring, valves), their readings name the place and shape class of the truth's total force curve,
+which this file writes in closed form, with its knee and rate ratio; a linear truth reads linear.
+
+Records: ``tuner.datasets.blind.make_case`` (truth integrated at a 4x finer step, sensor noise), two
+20 s train records at 200 Hz, on the linear seat (2 baseline parameters: quick fits) and once on 001's.
+Seeds 61-69 are used here only.
+"""
+import numpy as np
+import pytest
+
+from tuner.datasets.blind import make_case
+from tuner.effects import BASELINES, EFFECT_NAMES, FORM_FREE, NONE, candidates_for, get_baseline, get_effect
+from tuner.effects.baselines import seat_defaults
+from tuner.effects.kernel import simulate_effect
+from tuner.effects.problem import EffectProblem, fit
+from tuner.effects.shapes import SHAPE_EFFECTS, classify_curve, curve_grid
+from tuner.effects.shapes.freedom import fit_shape, folds, read
+from tuner.io.recording import Recording
+
+from helpers import band_noise
+
+OUTPUTS = ("seat_acc", "travel", "rel_vel")
+
+
+# ----------------------------------------------------------------------------------------- declarations
+def test_shapes_are_found_and_offered_but_not_default_candidates():
+    assert set(FORM_FREE) == {"main_spring_shape", "damper_shape"} <= set(SHAPE_EFFECTS)
+    assert not set(FORM_FREE) & set(EFFECT_NAMES)               # the default candidates stay the library's
+    for baseline in ("seat", "seat_linear"):
+        cands, skipped = candidates_for(baseline, FORM_FREE)
+        assert {e.name for e in cands} == set(FORM_FREE) and not skipped
+    assert get_effect("main_spring_shape").place == "main_spring"
+    assert get_effect("damper_shape").place == "damper"
+    assert all(e.read_shape and e.penalty and e.references for e in SHAPE_EFFECTS.values())
+
+
+@pytest.mark.parametrize("name", FORM_FREE)
+def test_off_reproduces_the_baseline_exactly(name):
+    base_acc = band_noise(6.0, 2.0, seed=61)
+    eff = get_effect(name)
+    for baseline in BASELINES.values():
+        full = seat_defaults() if baseline.name == "seat" else baseline.full(np.array([[p.initial for p in baseline.free]]))
+        ref = simulate_effect(NONE, full, None, base_acc, 200.0, outputs=OUTPUTS)
+        for reach in (eff.off_values()[0], 0.37 * eff.off_values()[0]):      # whatever the knots' reference
+            off = eff.off_values()
+            off[0] = reach
+            got = simulate_effect(eff, full, off[None, :], base_acc, 200.0, outputs=OUTPUTS)
+            for out in OUTPUTS:
+                assert np.array_equal(got[out], ref[out]), (name, baseline.name, out)
+
+
+def test_fixed_effect_parameters_are_no_coordinates_and_the_penalty_adds_rows():
+    rec = Recording.from_base_acc(band_noise(4.0, 2.0, seed=62), 200.0)
+    eff = get_effect("main_spring_shape")
+    meas = simulate_effect(NONE, seat_defaults(), None, rec.base_acc, 200.0)["seat_acc"][0]
+    rec = Recording(rec.time, rec.base_acc, meas)
+    plain = EffectProblem(get_baseline("seat"), eff, (rec,), fixed_effect={"travel_reference_m": 0.02})
+    assert plain.n_effect == eff.n_params - 1 and "travel_reference_m" not in plain.names
+    x = plain.to_search(dict(zip(get_baseline("seat").names, seat_defaults()[0])),
+                        eff.values(travel_reference_m=0.5, k_p2_N_per_m=3e3, k_n0_N_per_m=-1e3))
+    _, e = plain.as_dicts(x)
+    assert e["travel_reference_m"] == 0.02 and e["k_p2_N_per_m"] == 3e3     # the fixed value, not the given
+    strong = EffectProblem(get_baseline("seat"), eff, (rec,), fixed_effect={"travel_reference_m": 0.02},
+                           penalty_strength=0.1)
+    ridge = 0.1 * ((3e3 / 1e4) ** 2 + (1e3 / 1e4) ** 2)
+    assert strong.evaluate(x[None]).F[0] == pytest.approx(plain.evaluate(x[None]).F[0] + ridge, rel=1e-12)
+    with pytest.raises(ValueError, match="fixed_effect"):
+        EffectProblem(get_baseline("seat"), eff, (rec,), fixed_effect={"gap_m": 0.01})
+
+
+def test_folds_are_halves_in_time_of_every_record():
+    a = Recording.from_base_acc(np.zeros(400), 200.0, source="a.csv")
+    b = Recording.from_base_acc(np.zeros(400), 200.0, source="b.csv")
+    f = folds((a, b))
+    assert len(f) == 2 and all(len(fit_on) == 2 and len(score_on) == 2 for fit_on, score_on in f)
+    assert f[0][0][0].time[-1] < f[0][1][0].time[0] and f[1][0] == f[0][1]
+    assert sum(r.time.size for r in f[0][0] + f[0][1]) == 800
+    assert len(folds((a,))) == 2
+
+
+# ----------------------------------------------------------------------------------------- recovery
+def _fit(effect_name, truth, values, seed, baseline="seat_linear"):
+    """(case, ShapeFit, reading): the baseline fitted alone, then the shape from its point."""
+    case = make_case(truth, seed=seed, baseline=baseline, duration_s=20.0, effect_values=values)
+    base = get_baseline(baseline)
+    bp = EffectProblem(base, NONE, case.train)
+    bf = fit(bp, seed=seed, starts=[bp.x0])
+    sf = fit_shape(base, get_effect(effect_name), case.train, bf.baseline, seed=seed)
+    return case, sf, read(sf, case.train)
+
+
+def _truth_class(x, force, against="deflection"):
+    return classify_curve(x, force, against=against)
+
+
+def test_a_symmetric_knee_is_read_with_its_position_and_rate_ratio():
+    gap, k_stop = 0.0144, 9e4
+    case, sf, r = _fit("main_spring_shape", "end_stop", {"gap_m": gap, "k_stop_N_per_m": k_stop}, 63)
+    top = r.numbers["travel_max_m"]
+    x = curve_grid(top)
+    k_s1 = case.truth_baseline["K_s1"]
+    truth_shape, truth = _truth_class(x, k_s1 * x + k_stop * np.sign(x) * np.maximum(np.abs(x) - gap, 0.0))
+    assert truth_shape == "knee"
+    assert (r.place, r.shape) == ("main_spring", truth_shape), r.sentence
+    for side in ("positive", "negative"):
+        assert r.numbers[f"knee_{side}"] == pytest.approx(gap, rel=0.25)
+        assert r.numbers[f"ratio_{side}"] == pytest.approx(truth[f"ratio_{side}"], rel=0.35)
+    assert "mm" in r.sentence and "knee" in r.sentence
+    assert sf.strength in sf.scores
+
+
+def test_a_gas_law_spring_reads_asymmetric_on_its_stiff_side():
+    k2 = 4e5                        # > 0: stiffer in rebound (asymmetric_stiffness's sign)
+    case, sf, r = _fit("main_spring_shape", "asymmetric_stiffness", {"k2_N_per_m2": k2}, 64)
+    x = curve_grid(r.numbers["travel_max_m"])
+    k_s1 = case.truth_baseline["K_s1"]
+    truth_shape, truth = _truth_class(x, k_s1 * x + k2 * x * x / np.maximum(1.0 - k2 / k_s1 * x, 0.1))
+    assert (r.place, r.shape) == ("main_spring", truth_shape) == ("main_spring", "asymmetric"), r.sentence
+    assert r.numbers["ratio_positive"] == pytest.approx(truth["ratio_positive"], rel=0.35)
+    assert r.numbers["ratio_negative"] == pytest.approx(truth["ratio_negative"], rel=0.35)
+    assert "hardens in rebound" in r.sentence
+
+
+def test_a_compression_blow_off_is_read_with_its_knee_speed():
+    v_knee, share = 0.05, 0.6
+    case, sf, r = _fit("damper_shape", "asymmetric_damping",
+                       {"asymmetry": 0.0, "valve_compression": -share, "v_knee_m_s": v_knee}, 65)
+    v = curve_grid(r.numbers["velocity_max_m_s"])
+    c_s = case.truth_baseline["C_s"]
+    comp = -(np.minimum(-v, v_knee) + (1 - share) * np.maximum(-v - v_knee, 0.0))
+    truth_shape, truth = _truth_class(v, c_s * np.where(v > 0, v, comp), "velocity")
+    assert (r.place, r.shape) == ("damper", truth_shape), r.sentence
+    assert r.numbers["ratio_negative"] == pytest.approx(truth["ratio_negative"], rel=0.3)
+    assert "compression blows off above" in r.sentence and "rebound blows off" not in r.sentence
+    knee = float(r.sentence.split("compression blows off above ")[1].split(" m/s")[0])
+    assert knee == pytest.approx(v_knee, rel=0.4)
+
+
+def test_rebound_over_compression_damping_reads_asymmetric():
+    a = 0.4                         # C_s (1 + a) in rebound, (1 - a) in compression: 2.3x
+    case, sf, r = _fit("damper_shape", "asymmetric_damping", {"asymmetry": a}, 66)
+    assert (r.place, r.shape) == ("damper", "asymmetric"), r.sentence
+    assert r.numbers["rate_positive"] / r.numbers["rate_negative"] == pytest.approx((1 + a) / (1 - a), rel=0.25)
+    assert "rebound damps" in r.sentence and "blows off" not in r.sentence
+
+
+def test_the_knee_is_read_on_001s_seat_too():
+    """On 001's baseline the fitted curve holds its refitted cubic spring; the stop still reads as a knee."""
+    gap, k_stop = 0.0144, 9e4
+    case, sf, r = _fit("main_spring_shape", "end_stop", {"gap_m": gap, "k_stop_N_per_m": k_stop}, 67, "seat")
+    assert (r.place, r.shape) == ("main_spring", "knee"), r.sentence
+    assert r.numbers["knee_positive"] == pytest.approx(gap, rel=0.25)
+
+
+# ----------------------------------------------------------------------------------------- freedom
+def test_a_linear_truth_reads_linear_and_the_choice_is_deterministic():
+    case, sf, r = _fit("main_spring_shape", "none", None, 68)
+    assert (r.place, r.shape) == ("main_spring", "linear"), r.sentence
+    # nothing to fit: every strength scores the same, and the tie goes to the strongest (the smoothest)
+    assert sf.strength == max(sf.scores)
+    again = fit_shape(get_baseline("seat_linear"), get_effect("main_spring_shape"), case.train,
+                      sf.fit.baseline, seed=68)
+    assert again.strength == sf.strength and again.scores == sf.scores
+    _, d, rd = _fit("damper_shape", "none", None, 68)
+    assert (rd.place, rd.shape) == ("damper", "linear"), rd.sentence
+
+
+def test_the_knots_follow_the_records_reach():
+    case = make_case("none", seed=69, baseline="seat_linear", duration_s=6.0)
+    spring, damper = get_effect("main_spring_shape"), get_effect("damper_shape")
+    reach = max(np.percentile(np.abs(r.travel), 99.0) for r in case.train)
+    assert spring.references(case.train) == {"travel_reference_m": pytest.approx(reach)}
+    doubled = [Recording(r.time, r.base_acc, r.seat_acc, 2 * r.travel) for r in case.train]
+    assert spring.references(doubled)["travel_reference_m"] == pytest.approx(2 * reach)
+    assert damper.references(doubled)["velocity_reference_m_s"] == pytest.approx(
+        2 * damper.references(case.train)["velocity_reference_m_s"])
+    no_travel = [Recording(r.time, r.base_acc, r.seat_acc) for r in case.train]
+    with pytest.raises(ValueError, match="no travel"):
+        spring.references(no_travel)
+    assert spring.references(no_travel, [r.travel for r in case.train]) == spring.references(case.train)
