@@ -15,7 +15,7 @@ from tuner.effects import BASELINES, EFFECT_NAMES, FORM_FREE, NONE, candidates_f
 from tuner.effects.baselines import seat_defaults
 from tuner.effects.kernel import simulate_effect
 from tuner.effects.problem import EffectProblem, fit
-from tuner.effects.shapes import SHAPE_EFFECTS, classify_curve, curve_grid
+from tuner.effects.shapes import SHAPE_EFFECTS, classify_curve
 from tuner.effects.shapes.freedom import fit_shape, folds, read
 from tuner.io.recording import Recording
 
@@ -82,13 +82,14 @@ def test_folds_are_halves_in_time_of_every_record():
 
 # ----------------------------------------------------------------------------------------- recovery
 def _fit(effect_name, truth, values, seed, baseline="seat_linear"):
-    """(case, ShapeFit, reading): the baseline fitted alone, then the shape from its point."""
+    """(case, ShapeFit, reading, the baseline's fitted values): the baseline fitted alone, then the
+    shape from its point."""
     case = make_case(truth, seed=seed, baseline=baseline, duration_s=20.0, effect_values=values)
     base = get_baseline(baseline)
     bp = EffectProblem(base, NONE, case.train)
     bf = fit(bp, seed=seed, starts=[bp.x0])
     sf = fit_shape(base, get_effect(effect_name), case.train, bf.baseline, seed=seed)
-    return case, sf, read(sf, case.train)
+    return case, sf, read(sf, case.train), bf.baseline
 
 
 def _truth_class(x, force, against="deflection"):
@@ -97,9 +98,8 @@ def _truth_class(x, force, against="deflection"):
 
 def test_a_symmetric_knee_is_read_with_its_position_and_rate_ratio():
     gap, k_stop = 0.0144, 9e4
-    case, sf, r = _fit("main_spring_shape", "end_stop", {"gap_m": gap, "k_stop_N_per_m": k_stop}, 63)
-    top = r.numbers["travel_max_m"]
-    x = curve_grid(top)
+    case, sf, r, _ = _fit("main_spring_shape", "end_stop", {"gap_m": gap, "k_stop_N_per_m": k_stop}, 63)
+    x = np.array(r.curves[0].x)            # the records' range, each side as far as it goes
     k_s1 = case.truth_baseline["K_s1"]
     truth_shape, truth = _truth_class(x, k_s1 * x + k_stop * np.sign(x) * np.maximum(np.abs(x) - gap, 0.0))
     assert truth_shape == "knee"
@@ -113,8 +113,8 @@ def test_a_symmetric_knee_is_read_with_its_position_and_rate_ratio():
 
 def test_a_gas_law_spring_reads_asymmetric_on_its_stiff_side():
     k2 = 4e5                        # > 0: stiffer in rebound (asymmetric_stiffness's sign)
-    case, sf, r = _fit("main_spring_shape", "asymmetric_stiffness", {"k2_N_per_m2": k2}, 64)
-    x = curve_grid(r.numbers["travel_max_m"])
+    case, sf, r, _ = _fit("main_spring_shape", "asymmetric_stiffness", {"k2_N_per_m2": k2}, 64)
+    x = np.array(r.curves[0].x)
     k_s1 = case.truth_baseline["K_s1"]
     truth_shape, truth = _truth_class(x, k_s1 * x + k2 * x * x / np.maximum(1.0 - k2 / k_s1 * x, 0.1))
     assert (r.place, r.shape) == ("main_spring", truth_shape) == ("main_spring", "asymmetric"), r.sentence
@@ -125,9 +125,9 @@ def test_a_gas_law_spring_reads_asymmetric_on_its_stiff_side():
 
 def test_a_compression_blow_off_is_read_with_its_knee_speed():
     v_knee, share = 0.05, 0.6
-    case, sf, r = _fit("damper_shape", "asymmetric_damping",
+    case, sf, r, _ = _fit("damper_shape", "asymmetric_damping",
                        {"asymmetry": 0.0, "valve_compression": -share, "v_knee_m_s": v_knee}, 65)
-    v = curve_grid(r.numbers["velocity_max_m_s"])
+    v = np.array(r.curves[0].x)
     c_s = case.truth_baseline["C_s"]
     comp = -(np.minimum(-v, v_knee) + (1 - share) * np.maximum(-v - v_knee, 0.0))
     truth_shape, truth = _truth_class(v, c_s * np.where(v > 0, v, comp), "velocity")
@@ -140,7 +140,7 @@ def test_a_compression_blow_off_is_read_with_its_knee_speed():
 
 def test_rebound_over_compression_damping_reads_asymmetric():
     a = 0.4                         # C_s (1 + a) in rebound, (1 - a) in compression: 2.3x
-    case, sf, r = _fit("damper_shape", "asymmetric_damping", {"asymmetry": a}, 66)
+    case, sf, r, _ = _fit("damper_shape", "asymmetric_damping", {"asymmetry": a}, 66)
     assert (r.place, r.shape) == ("damper", "asymmetric"), r.sentence
     assert r.numbers["rate_positive"] / r.numbers["rate_negative"] == pytest.approx((1 + a) / (1 - a), rel=0.25)
     assert "rebound damps" in r.sentence and "blows off" not in r.sentence
@@ -149,21 +149,22 @@ def test_rebound_over_compression_damping_reads_asymmetric():
 def test_the_knee_is_read_on_001s_seat_too():
     """On 001's baseline the fitted curve holds its refitted cubic spring; the stop still reads as a knee."""
     gap, k_stop = 0.0144, 9e4
-    case, sf, r = _fit("main_spring_shape", "end_stop", {"gap_m": gap, "k_stop_N_per_m": k_stop}, 67, "seat")
+    case, sf, r, _ = _fit("main_spring_shape", "end_stop", {"gap_m": gap, "k_stop_N_per_m": k_stop}, 67, "seat")
     assert (r.place, r.shape) == ("main_spring", "knee"), r.sentence
     assert r.numbers["knee_positive"] == pytest.approx(gap, rel=0.25)
 
 
 # ----------------------------------------------------------------------------------------- freedom
 def test_a_linear_truth_reads_linear_and_the_choice_is_deterministic():
-    case, sf, r = _fit("main_spring_shape", "none", None, 68)
+    case, sf, r, start = _fit("main_spring_shape", "none", None, 68)
     assert (r.place, r.shape) == ("main_spring", "linear"), r.sentence
     # nothing to fit: every strength scores the same, and the tie goes to the strongest (the smoothest)
     assert sf.strength == max(sf.scores)
     again = fit_shape(get_baseline("seat_linear"), get_effect("main_spring_shape"), case.train,
-                      sf.fit.baseline, seed=68)
+                      start, seed=68)
     assert again.strength == sf.strength and again.scores == sf.scores
-    _, d, rd = _fit("damper_shape", "none", None, 68)
+    assert np.array_equal(again.fit.x, sf.fit.x)
+    _, d, rd, _ = _fit("damper_shape", "none", None, 68)
     assert (rd.place, rd.shape) == ("damper", "linear"), rd.sentence
 
 

@@ -25,9 +25,9 @@ import numpy as np
 
 from ..base import Effect, EffectParameter
 from ..base import smooth_hinge as hinge
-from .knots import shape_force, steepest_added_rate
+from .knots import shape_force, side_grid, steepest_added_rate
 from .main_spring import sentence
-from .reading import RATE_CHANGE, SIDE_RATIO, Curve, ShapeReading, classify_curve, curve_grid
+from .reading import END_SHARE, RATE_CHANGE, SIDE_RATIO, Curve, ShapeReading, classify_curve
 
 NAME = "damper_shape"
 SHARES = (0.0, 0.15, 0.3, 0.6)
@@ -90,19 +90,23 @@ def _speed(value_m_s: float) -> str:
 
 
 def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
-    """The total damper force over +-``context["velocity_max_m_s"]`` (the records' largest |travel
-    rate|; default the reference) classified and said ("compression blows off above 0.05 m/s ...")."""
-    top = float(context.get("velocity_max_m_s") or values[REFERENCE])
-    v = curve_grid(top)
+    """The total damper force over ``context["velocity_range_m_s"]`` ((lowest, highest) travel rate of
+    the records, ``knots.record_reach``; default +-the reference) classified and said ("compression
+    blows off above 0.05 m/s ...")."""
+    ref = values[REFERENCE]
+    low, high = context.get("velocity_range_m_s") or (-ref, ref)
+    v = side_grid(low, high)
     force, base = damping_force(v, values, baseline)
     shape, numbers = classify_curve(v, force, against="velocity")
-    numbers["velocity_max_m_s"] = top
+    numbers |= {"velocity_low_m_s": float(low), "velocity_high_m_s": float(high)}
     curve = Curve("velocity", "m/s", tuple(map(float, v)), tuple(map(float, force)), tuple(map(float, base)))
-    return ShapeReading("damper", shape, damper_sentence(shape, numbers, top, v, force), (curve,), numbers)
+    return ShapeReading("damper", shape, damper_sentence(shape, numbers, (-low, high), v, force), (curve,), numbers)
 
 
 FALL = RATE_CHANGE  # a side's end rate below its own peak rate over this: the side blows off
-PEAK_SHARE = 0.5    # where a blow-off's peak rate is looked for: the lower half of the speed range
+PEAK_SHARE = (0.05, 0.5)   # where a blow-off's peak rate is looked for, in shares of the speed range: the
+                           # lower half, beyond the blend of the two sides' rates at rest (a fitted curve's
+                           # rate near v = 0 is the mean of both sides', which is no peak of either)
 
 
 def side_rates(v, force, sign):
@@ -117,24 +121,26 @@ def side_rates(v, force, sign):
 
 def blow_off(s, ks, top: float):
     """(knee speed [m/s], end rate over peak rate) of one side whose rate falls from a peak in the lower
-    half of the range by FALL or more, else None. The knee: where a fifth of the fall is reached
+    half of the range (``PEAK_SHARE``) by FALL or more, else None. The knee: where a fifth of the fall is reached
     beyond the peak (as ``reading.classify_curve`` reads a rise)."""
-    low = s <= PEAK_SHARE * top
+    low = (s >= PEAK_SHARE[0] * top) & (s <= PEAK_SHARE[1] * top)
     i = int(np.argmax(np.where(low, ks, -np.inf)))
-    peak, end = float(ks[i]), float(np.mean(ks[s >= 0.8 * top]))
+    peak, end = float(ks[i]), float(np.mean(ks[s >= END_SHARE * top]))
     if not (peak > 0 and end <= peak / FALL):
         return None
     fall = np.maximum.accumulate(peak - ks[i:])
     return float(np.interp(0.2 * fall[-1], fall, s[i:])), end / peak
 
 
-def damper_sentence(shape: str, n: dict, top: float, v, force) -> str:
+def damper_sentence(shape: str, n: dict, reach: tuple, v, force) -> str:
     """A damper's reading in words: each side that blows off with its knee speed and how far its rate
-    falls, a side that is progressive, and which side damps more at the top of the range, e.g. "the
+    falls, a side that is progressive, and which side damps more at the ends of the range, e.g. "the
     damper: compression blows off above 0.043 m/s (its rate x0.43 beyond); rebound damps 2.5x
-    compression at 0.56 m/s"; else as ``main_spring.sentence`` reads curves."""
+    compression at the ends"; else as ``main_spring.sentence`` reads curves. ``reach``: how far the
+    curve goes each way (compression, rebound; positive)."""
     parts = []
-    for side, sign, ratio in (("rebound", 1.0, n["ratio_positive"]), ("compression", -1.0, n["ratio_negative"])):
+    for side, sign, ratio, top in (("rebound", 1.0, n["ratio_positive"], reach[1]),
+                                   ("compression", -1.0, n["ratio_negative"], reach[0])):
         s, ks = side_rates(v, force, sign)
         b = blow_off(s, ks, top)
         if b is not None:
@@ -144,10 +150,10 @@ def damper_sentence(shape: str, n: dict, top: float, v, force) -> str:
     k_p, k_n = n["rate_positive"], n["rate_negative"]
     if min(k_p, k_n) > 0 and max(k_p, k_n) / min(k_p, k_n) >= SIDE_RATIO:
         more, less, r = ("rebound", "compression", k_p / k_n) if k_p > k_n else ("compression", "rebound", k_n / k_p)
-        parts.append(f"{more} damps {r:.2g}x {less} at {_speed(top)}")
+        parts.append(f"{more} damps {r:.2g}x {less} at the ends ({_speed(reach[1])}, -{_speed(reach[0])})")
     if parts and shape != "stick_slip":
         return "the damper: " + "; ".join(parts)
-    return sentence("damper", shape, n, top, _speed, "relative velocity", "N s/m")
+    return sentence("damper", shape, n, reach, _speed, "relative velocity", "N s/m")
 
 
 EFFECT = Effect(NAME, "form-free damper (hinges in relative velocity at shares of the records' reach)", PARAMETERS,

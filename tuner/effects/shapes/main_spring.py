@@ -22,8 +22,8 @@ import numpy as np
 
 from ..base import Effect, EffectParameter
 from ..base import smooth_hinge as hinge
-from .knots import shape_force, steepest_added_rate
-from .reading import Curve, ShapeReading, classify_curve, curve_grid, mm
+from .knots import shape_force, side_grid, steepest_added_rate
+from .reading import Curve, ShapeReading, classify_curve, mm
 
 NAME = "main_spring_shape"
 SHARES = (0.0, 0.3, 0.6, 0.9)
@@ -80,42 +80,47 @@ def spring_force(x, values: dict, baseline: dict):
 
 
 def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
-    """The total spring force over +-``context["travel_max_m"]`` (the records' largest |travel|; default
-    the reference) classified (``reading.classify_curve``) and said with the knee and rate ratios."""
-    top = float(context.get("travel_max_m") or values[REFERENCE])
-    x = curve_grid(top)
+    """The total spring force over ``context["travel_range_m"]`` ((lowest, highest) travel of the
+    records, ``knots.record_reach``; default +-the reference) classified (``reading.classify_curve``)
+    and said with its knee and rate ratios at the ends."""
+    ref = values[REFERENCE]
+    low, high = context.get("travel_range_m") or (-ref, ref)
+    x = side_grid(low, high)
     force, base = spring_force(x, values, baseline)
     shape, numbers = classify_curve(x, force)
-    numbers["travel_max_m"] = top
+    numbers |= {"travel_low_m": float(low), "travel_high_m": float(high)}
     curve = Curve("deflection", "m", tuple(map(float, x)), tuple(map(float, force)), tuple(map(float, base)))
-    return ShapeReading("main_spring", shape, sentence("main spring", shape, numbers, top, mm, "travel"),
+    return ShapeReading("main_spring", shape, sentence("main spring", shape, numbers, (-low, high), mm, "travel"),
                         (curve,), numbers)
 
 
-def sentence(what: str, shape: str, n: dict, top: float, fmt, against: str, rate_unit: str = "N/m") -> str:
+def sentence(what: str, shape: str, n: dict, reach: tuple, fmt, against: str, rate_unit: str = "N/m") -> str:
     """The reading in words with the classifier's numbers, e.g. "the main spring hardens symmetrically
-    beyond +-12 mm (rate x3 at 20 mm)". ``fmt`` formats a position (mm, m/s); ``rate_unit``: the rates'."""
+    beyond +-12 mm (rate x3 at 20 mm)". ``reach``: how far the curve goes each way (compression,
+    rebound; positive); ``fmt`` formats a position (mm, m/s); ``rate_unit``: the rates'."""
     rp, rn = n.get("ratio_positive", 1.0), n.get("ratio_negative", 1.0)
     kp, kn = n.get("knee_positive", float("nan")), n.get("knee_negative", float("nan"))
-    at = f"at {fmt(top)}"
+    r_c, r_r = reach
+    span = f"+-{fmt(max(reach))}" if abs(r_c - r_r) <= 0.1 * max(reach) else f"-{fmt(r_c)} to +{fmt(r_r)}"
     pos, neg = ("rebound", "compression")
     if shape == "linear":
-        return f"the {what} is linear over +-{fmt(top)} of {against} (rate {n['rate_middle']:.3g} {rate_unit})"
+        return f"the {what} is linear over {span} of {against} (rate {n['rate_middle']:.3g} {rate_unit})"
     if shape in ("hardening", "knee"):
         how = "hardens symmetrically" if shape == "hardening" else "hardens sharply (a knee)"
         return (f"the {what} {how} beyond +-{fmt(0.5 * (kp + kn))} "
-                f"(rate x{0.5 * (rp + rn):.2g} {at})")
+                f"(rate x{0.5 * (rp + rn):.2g} at {span})")
     if shape == "softening":
-        return f"the {what} softens beyond +-{fmt(top * 0.2)} (rate x{0.5 * (rp + rn):.2g} {at})"
+        return f"the {what} softens (rate x{0.5 * (rp + rn):.2g} at {span})"
     if shape == "dead_zone":
         return f"the {what} has a dead zone: next to no rate within +-{fmt(0.5 * (kp + kn))}"
     if shape == "asymmetric":
-        side, other = (pos, neg) if abs(np.log(max(rp, 1e-9))) >= abs(np.log(max(rn, 1e-9))) else (neg, pos)
-        r, k = (rp, kp) if side == pos else (rn, kn)
+        side = pos if abs(np.log(max(rp, 1e-9))) >= abs(np.log(max(rn, 1e-9))) else neg
+        r, k, end = (rp, kp, r_r) if side == pos else (rn, kn, r_c)
+        other, r_o, end_o = (neg, rn, r_c) if side == pos else (pos, rp, r_r)
         change = "hardens" if r > 1 else "softens"
         where = f" beyond {fmt(k)}" if np.isfinite(k) and r > 1 else ""
-        return (f"the {what} is asymmetric: it {change} in {side}{where} (rate x{r:.2g} {at}), "
-                f"x{(rn if side == pos else rp):.2g} in {other}")
+        return (f"the {what} is asymmetric: it {change} in {side}{where} (rate x{r:.2g} at {fmt(end)}), "
+                f"x{r_o:.2g} in {other} (at {fmt(end_o)})")
     return f"the {what} reads {shape}"
 
 
