@@ -41,7 +41,8 @@ def test_off_reproduces_the_baseline_exactly(name):
     base_acc = band_noise(6.0, 2.0, seed=61)
     eff = get_effect(name)
     for baseline in BASELINES.values():
-        full = seat_defaults() if baseline.name == "seat" else baseline.full(np.array([[p.initial for p in baseline.free]]))
+        full = (seat_defaults() if baseline.name == "seat" else
+                baseline.full(np.array([[p.initial for p in baseline.free]])))
         ref = simulate_effect(NONE, full, None, base_acc, 200.0, outputs=OUTPUTS)
         for reach in (eff.off_values()[0], 0.37 * eff.off_values()[0]):      # whatever the knots' reference
             off = eff.off_values()

@@ -33,7 +33,6 @@ and hook, and its name in ``tuner.effects._MODULES``.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -52,12 +51,21 @@ def stribeck_decay(v, v_stribeck):
     return np.exp(-r * r)
 
 @nb.njit(inline="always")
-def smooth_hinge(u, knot, width):
-    """max(u - knot, 0) smoothed over ``width`` (sqrt, no branch), less its value at u = 0: the basis of
-    the form-free shapes (``tuner.effects.shapes.knots``); here so that the kernel cache's hash of this
-    module covers it."""
-    d = u - knot
-    return 0.5 * (d + math.sqrt(d * d + width * width)) - 0.5 * (-knot + math.sqrt(knot * knot + width * width))
+def rounded_ramp(d, width, half_inv_width):
+    """max(d, 0) with its corner rounded over ``width`` (a parabola across |d| < width / 2, so the slope
+    runs linearly from 0 to 1 there); ``half_inv_width`` = 0.5 / width. min/max and products only."""
+    c = min(max(d + 0.5 * width, 0.0), width)
+    return c * c * half_inv_width + max(d - 0.5 * width, 0.0)
+
+
+@nb.njit(inline="always")
+def smooth_hinge(u, knot, width, half_inv_width):
+    """``rounded_ramp(u - knot)`` less its value at u = 0: the basis of the form-free shapes
+    (``tuner.effects.shapes.knots``), here so that the kernel cache's hash of this module covers it.
+    Why rounded by a parabola, not (d + sqrt(d^2 + w^2)) / 2: eight of those per right-hand side made a
+    shape's kernel 2.3x dearer than with this form (1.49 against 0.66 ms per row and 20 s record,
+    measured; end_stop 0.57 ms), and a rate continuous across the knee is all RK4 needs."""
+    return rounded_ramp(u - knot, width, half_inv_width) - rounded_ramp(-knot, width, half_inv_width)
 
 
 STAGES = ("none", "deflection", "chain_rate", "force", "pan", "base")

@@ -48,9 +48,10 @@ COEFFICIENTS = tuple(p.name for p in PARAMETERS[1:])
 @nb.njit(inline="always")
 def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, ref, p0, p1, p2, p3, n0, n1, n2, n3):
     w = KNEE_WIDTH_SHARE * ref
+    h = 0.5 / w                      # ref >= its lower bound > 0
     k1, k2, k3 = S1 * ref, S2 * ref, S3 * ref
-    f = (p0 * hinge(v, 0.0, w) + p1 * hinge(v, k1, w) + p2 * hinge(v, k2, w) + p3 * hinge(v, k3, w)
-         - n0 * hinge(-v, 0.0, w) - n1 * hinge(-v, k1, w) - n2 * hinge(-v, k2, w) - n3 * hinge(-v, k3, w))
+    f = (p0 * hinge(v, 0.0, w, h) + p1 * hinge(v, k1, w, h) + p2 * hinge(v, k2, w, h) + p3 * hinge(v, k3, w, h)
+         - n0 * hinge(-v, 0.0, w, h) - n1 * hinge(-v, k1, w, h) - n2 * hinge(-v, k2, w, h) - n3 * hinge(-v, k3, w, h))
     return (f,)
 
 

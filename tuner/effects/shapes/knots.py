@@ -4,24 +4,22 @@ A form-free shape of one place is an extra force that is a sum of smoothed hinge
 side of zero, each coefficient the change of the force's rate at its knot [N/m or N s/m]:
 
     F(u) = sum_j a_j H(u - kappa_j) - sum_j b_j H(-u - kappa_j)
-    H(d) = (d + sqrt(d^2 + w^2)) / 2 - (H at u = 0)
+    H(d) = max(d, 0) with its corner rounded by a parabola over |d| < w / 2, less its value at u = 0
 
 so the rate beyond knot j on the positive side is the baseline's plus a_0 + ... + a_j, and likewise
 with b on the negative side (separate coefficients per side: hardening, softening, asymmetry, a dead
-zone and a knee are all sums of hinges). H is max(d, 0) smoothed over w (a module's share of the reference), less its value at u = 0 so
-that the shape adds no force at rest and all coefficients 0 give exactly F = 0 (0 * finite = 0).
+zone and a knee are all sums of hinges). w is a module's share of the reference. H is taken less its
+value at u = 0 so that the shape adds no force at rest, and all coefficients 0 give exactly F = 0.
 
 Knots follow the data: kappa_j = share_j * reference, the reference a high percentile of what the
 train records cover (|travel| for a spring, |travel rate| for a damper; ``reference_from_records``),
 fixed during the fit (``EffectProblem.fixed_effect``), never chosen per case. The shares are the
 module's: a fixed grid in units of "how far this seat's records go".
 
-Branch-free arithmetic and no pow (sqrt only): the kernel runs the rows of a batch in SIMD lanes
-(see ``tuner.effects.end_stop``).
+Branch-free arithmetic (min, max, products), no pow and no sqrt: the kernel runs the rows of a batch in
+SIMD lanes (see ``tuner.effects.end_stop``; why no sqrt: ``tuner.effects.base.smooth_hinge``).
 """
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
@@ -36,9 +34,11 @@ hinge = smooth_hinge          # the kernel's (tuner.effects.base, so the cache h
 
 
 def hinge_np(u, knot, width):
-    """``hinge`` on arrays (the same formula, for readings and fastest-rate estimates)."""
-    d = np.asarray(u, dtype=float) - knot
-    return 0.5 * (d + np.sqrt(d * d + width * width)) - 0.5 * (-knot + math.sqrt(knot * knot + width * width))
+    """``hinge`` on arrays (the same formula, for readings)."""
+    def ramp(d):
+        c = np.clip(d + 0.5 * width, 0.0, width)
+        return c * c * (0.5 / width) + np.maximum(d - 0.5 * width, 0.0)
+    return ramp(np.asarray(u, dtype=float) - knot) - ramp(np.asarray(-knot, dtype=float))
 
 
 def shape_force(u, reference, shares, width_share, positive, negative):
