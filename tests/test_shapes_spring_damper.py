@@ -182,3 +182,28 @@ def test_the_knots_follow_the_records_reach():
     with pytest.raises(ValueError, match="no travel"):
         spring.references(no_travel)
     assert spring.references(no_travel, [r.travel for r in case.train]) == spring.references(case.train)
+
+
+def test_a_shape_is_a_diagnosis_candidate_on_records_without_travel():
+    """fit_candidate hands a shape to ``freedom``: knots at the baseline's simulated travel rate (no
+    travel sensor), the holdout simulated, the gap shrinks and the reading names the valve."""
+    from tuner.analysis.diagnosis import DiagnosisOptions
+    from tuner.analysis.diagnosis.candidates import fit_candidate
+    from tuner.analysis.diagnosis.signals import gap
+    case = make_case("asymmetric_damping", seed=62, baseline="seat_linear", duration_s=20.0,
+                     effect_values={"asymmetry": 0.0, "valve_compression": -0.6, "v_knee_m_s": 0.05})
+    blind = [tuple(Recording(r.time, r.base_acc, r.seat_acc, None, r.source) for r in rs)
+             for rs in (case.train, case.holdout)]
+    base = get_baseline("seat_linear")
+    bp = EffectProblem(base, NONE, blind[0])
+    bf = fit(bp, seed=62, starts=[bp.x0])
+    raw = fit_candidate(base, get_effect("damper_shape"), blind[0], blind[1], bf, 0, 62, DiagnosisOptions())
+    measured = get_effect("damper_shape").references(case.train)["velocity_reference_m_s"]
+    assert raw["problem"].fixed_effect["velocity_reference_m_s"] == pytest.approx(measured, rel=0.15)
+    k = 200
+    base_gap = np.mean([gap(s["seat_acc"][0], r.seat_acc, k)
+                        for s, r in zip(bp.with_records(blind[1]).simulate(bf.x[None]), blind[1])])
+    shape_gap = np.mean([gap(a, r.seat_acc, k) for a, r in zip(raw["sims"], blind[1])])
+    assert shape_gap < 0.3 * base_gap
+    r = raw["reading"]
+    assert r.place == "damper" and "compression blows off above" in r.sentence, r.sentence
