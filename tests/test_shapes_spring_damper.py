@@ -207,3 +207,17 @@ def test_a_shape_is_a_diagnosis_candidate_on_records_without_travel():
     assert shape_gap < 0.3 * base_gap
     r = raw["reading"]
     assert r.place == "damper" and "compression blows off above" in r.sentence, r.sentence
+
+
+def test_a_reading_says_how_much_of_the_curve_the_shape_adds():
+    from tuner.effects.shapes.main_spring import read_shape
+    eff = get_effect("main_spring_shape")
+    base = {"K_s1": 1e4, "K_s3": 2e7}
+    off = dict(zip(eff.names, eff.off_values()))
+    r = read_shape(off, base, {"travel_range_m": (-0.03, 0.03)})
+    assert r.shape == "hardening" and r.numbers["added_share"] == 0.0      # 001's own cubic, no addition
+    assert "adds 0% of the force" in r.sentence
+    stop = dict(off, k_p3_N_per_m=8e4, k_n3_N_per_m=8e4)                # rate +8 K_s1 beyond 0.9 of the reach
+    r = read_shape(stop, {"K_s1": 1e4}, {"travel_range_m": (-0.03, 0.03)})
+    assert r.shape == "knee" and 0.0 < r.numbers["added_share"] < 1.0
+    assert r.numbers["knee_positive"] == pytest.approx(0.9 * off["travel_reference_m"], rel=0.1)

@@ -26,7 +26,7 @@ import numpy as np
 from ..base import Effect, EffectParameter
 from ..base import smooth_hinge as hinge
 from .knots import shape_force, side_grid, steepest_added_rate
-from .main_spring import sentence
+from .main_spring import added_note, added_share, sentence
 from .reading import END_SHARE, RATE_CHANGE, SIDE_RATIO, Curve, ShapeReading, classify_curve
 
 NAME = "damper_shape"
@@ -99,9 +99,11 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     v = side_grid(low, high)
     force, base = damping_force(v, values, baseline)
     shape, numbers = classify_curve(v, force, against="velocity")
-    numbers |= {"velocity_low_m_s": float(low), "velocity_high_m_s": float(high)}
+    numbers |= {"velocity_low_m_s": float(low), "velocity_high_m_s": float(high),
+                "added_share": added_share(force, base)}
     curve = Curve("velocity", "m/s", tuple(map(float, v)), tuple(map(float, force)), tuple(map(float, base)))
-    return ShapeReading("damper", shape, damper_sentence(shape, numbers, (-low, high), v, force), (curve,), numbers)
+    text = damper_sentence(shape, numbers, (-low, high), v, force) + added_note(numbers["added_share"])
+    return ShapeReading("damper", shape, text, (curve,), numbers)
 
 
 FALL = RATE_CHANGE  # a side's end rate below its own peak rate over this: the side blows off

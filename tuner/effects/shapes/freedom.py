@@ -3,21 +3,28 @@ chosen on held-out train data, then one fit on all train records at that strengt
 
 Why a held-out choice: a shape of 8 rate changes can follow noise as well as an effect; the ridge
 (``Effect.penalty``) keeps every change that the data do not pay for near zero, and how hard it
-does so must not be set by hand per case. Folds: with two or more train records, each record in
-turn is left out (fit on the others, score on it); with one, its two halves in time. A fold's
-score is the time residual J of the left-out part at strength 0 (what the fit is for: predicting
+does so must not be set by hand per case. Folds: every train record cut in its two halves in time,
+fit on all first halves and score on all second halves, then the other way round (one record or
+many alike). Why not leave one record out: with a highway and a gravel record (the blind cases'
+train pair) each fold then extrapolates from one road to the other, and the scores were 0.030-0.032
+at every strength (end stop, seed 42), where halves gave 0.005-0.015 and an order; ``folds(...,
+"records")`` keeps that choice for records of one kind. A fold's score is the time residual J of the left-out part at strength 0 (what the fit is for: predicting
 data it has not seen), the strengths' scores are the mean over folds, the lowest wins and ties go
 to the stronger strength (the smoother shape).
 
 Cost: per fold the strengths are polished from the strongest down, each warm-started from the
 previous one's point (a weaker penalty moves the point a little), with few iterations; then one
 polish on all records at the chosen strength, warm-started from the baseline's fit. With
-``STRENGTHS`` (3) and two records that is 7 polishes, 2 x 3 of them on one record.
+``STRENGTHS`` (4) that is 9 polishes, 8 of them on half the records' length; measured 0.7-3 s per
+shape candidate on two 20 s records at the diagnosis's fit_tol (a library candidate: 0.6-1.3 s).
 Which strengths: the penalty row of a rate change a is a / K_REF (a seat's spring rate, or C_REF),
 the data term J is a share of the seat acceleration's variance (a baseline misfit of a few % to tens
-of %). At strength 1e-4 a rate change of one K_REF costs 1e-4 of J's scale (a stop 9 K_REF stiff
-costs < 1 % of a typical gap: free to fit); at 1e-2 it costs as much as a few % of misfit (only a
-change that removes that much stays).
+of %). At 1e-3 a rate change of one K_REF costs as much as 0.1 % of misfit; at 1e-6 a bump stop of
+9 K_REF costs < 1e-4, next to the noise floor (~3e-5 on tuner.datasets.blind's records). Measured on
+nine blind cases (stops, a gas-law spring, valves, none; 2 x 20 s): linear truths tie at every
+strength (the strongest wins), the springs chose 1e-6 (its holdout gap below 1e-5's: 4.3e-4 against
+8.6e-4 for a stop), the valves 1e-5 or 1e-6 (equal within 1 %); a grid that stopped at 1e-5 left the
+stops' end rate 12-13 % lower.
 """
 from __future__ import annotations
 
@@ -30,7 +37,7 @@ import numpy as np
 from ..problem import EffectProblem, Fit, fit
 from .knots import record_reach
 
-STRENGTHS = (1e-3, 1e-4, 1e-5)        # strongest first: the warm-start order
+STRENGTHS = (1e-3, 1e-4, 1e-5, 1e-6)  # strongest first: the warm-start order
 FOLD_ITERATIONS = 25                  # a fold's polish: the choice needs the scores' order, not 7 digits
 TIE_SHARE = 1e-3                      # held-out scores within this share of the best tie (the stronger wins)
 
@@ -50,20 +57,20 @@ class ShapeFit:
     folds: tuple = field(default=())         # the folds' names, "fit on -> scored on"
 
 
-FOLDS = "halves"
-
 def _halves(rec):
     t0, t1 = float(rec.time[0]), float(rec.time[-1]) + rec.dt_s
     mid = 0.5 * (t0 + t1)
     return rec.segment(t0, mid), rec.segment(mid, t1)
 
 
-def folds(train, kind=None) -> list:
-    """[(fit records, scored records), ...]: leave one record out (>= 2 records), else the halves in time."""
+def folds(train, kind: str = "halves") -> list:
+    """[(fit records, scored records), ...]: ``"halves"`` (first halves in time of every record, then the
+    second; see the module docstring) or ``"records"`` (leave each record out; needs two or more)."""
     train = tuple(train)
-    kind = kind or FOLDS
     if kind == "records" and len(train) >= 2:
         return [(train[:i] + train[i + 1:], (train[i],)) for i in range(len(train))]
+    if kind not in ("halves", "records"):
+        raise ValueError(f"folds are 'halves' or 'records', got {kind!r}")
     halves = [_halves(r) for r in train]
     first, second = tuple(h[0] for h in halves), tuple(h[1] for h in halves)
     return [(first, second), (second, first)]

@@ -89,10 +89,22 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     x = side_grid(low, high)
     force, base = spring_force(x, values, baseline)
     shape, numbers = classify_curve(x, force)
-    numbers |= {"travel_low_m": float(low), "travel_high_m": float(high)}
+    numbers |= {"travel_low_m": float(low), "travel_high_m": float(high), "added_share": added_share(force, base)}
     curve = Curve("deflection", "m", tuple(map(float, x)), tuple(map(float, force)), tuple(map(float, base)))
-    return ShapeReading("main_spring", shape, sentence("main spring", shape, numbers, (-low, high), mm, "travel"),
-                        (curve,), numbers)
+    text = sentence("main spring", shape, numbers, (-low, high), mm, "travel") + added_note(numbers["added_share"])
+    return ShapeReading("main_spring", shape, text, (curve,), numbers)
+
+
+def added_share(force, base) -> float:
+    """The largest |fitted addition| over the largest |total force| on the curve [-]: whether the shape
+    is the fit's or the baseline's own (001's cubic spring hardens with no addition at all)."""
+    top = float(np.max(np.abs(force)))
+    return float(np.max(np.abs(np.asarray(force) - np.asarray(base)))) / top if top > 0 else 0.0
+
+
+def added_note(share: float) -> str:
+    """The sentence's tail: how much of the read force the fitted shape adds."""
+    return f"; the fitted shape adds {share:.0%} of the force at most"
 
 
 def sentence(what: str, shape: str, n: dict, reach: tuple, fmt, against: str, rate_unit: str = "N/m") -> str:
