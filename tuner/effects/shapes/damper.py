@@ -24,6 +24,7 @@ import numba as nb
 import numpy as np
 
 from ..base import Effect, EffectParameter
+from ..base import rounded_ramp as ramp
 from ..base import smooth_hinge as hinge
 from .knots import shape_force, side_grid, steepest_added_rate
 from .main_spring import added_note, added_share, sentence
@@ -33,6 +34,7 @@ NAME = "damper_shape"
 SHARES = (0.0, 0.15, 0.3, 0.6)
 _, S1, S2, S3 = SHARES          # numba reads module globals as constants
 KNEE_WIDTH_SHARE = 0.04         # each hinge smoothed over this share of the reach (~1.5 cm/s)
+assert S1 > KNEE_WIDTH_SHARE / 2          # the hook's knots 1-3 carry no force at rest
 C_REF_N_S_PER_M = 1e3           # a seat damper's rate: the penalty's unit
 REFERENCE = "velocity_reference_m_s"
 _SIDES = (("rebound", "p"), ("compression", "n"))
@@ -50,8 +52,10 @@ def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, ref, p0, p
     w = KNEE_WIDTH_SHARE * ref
     h = 0.5 / w                      # ref >= its lower bound > 0
     k1, k2, k3 = S1 * ref, S2 * ref, S3 * ref
-    f = (p0 * hinge(v, 0.0, w, h) + p1 * hinge(v, k1, w, h) + p2 * hinge(v, k2, w, h) + p3 * hinge(v, k3, w, h)
-         - n0 * hinge(-v, 0.0, w, h) - n1 * hinge(-v, k1, w, h) - n2 * hinge(-v, k2, w, h) - n3 * hinge(-v, k3, w, h))
+    # knots 1-3 sit beyond half the rounding width (SHARES[1] > KNEE_WIDTH_SHARE / 2), where the ramp is
+    # exactly 0 at rest: only knot 0's needs its value at rest taken off (half the ramps: compiles faster)
+    f = (p0 * hinge(v, 0.0, w, h) + p1 * ramp(v - k1, w, h) + p2 * ramp(v - k2, w, h) + p3 * ramp(v - k3, w, h)
+         - n0 * hinge(-v, 0.0, w, h) - n1 * ramp(-v - k1, w, h) - n2 * ramp(-v - k2, w, h) - n3 * ramp(-v - k3, w, h))
     return (f,)
 
 

@@ -21,6 +21,7 @@ import numba as nb
 import numpy as np
 
 from ..base import Effect, EffectParameter
+from ..base import rounded_ramp as ramp
 from ..base import smooth_hinge as hinge
 from .knots import shape_force, side_grid, steepest_added_rate
 from .reading import Curve, ShapeReading, classify_curve, mm
@@ -29,6 +30,7 @@ NAME = "main_spring_shape"
 SHARES = (0.0, 0.3, 0.6, 0.9)
 _, S1, S2, S3 = SHARES          # numba reads module globals as constants
 KNEE_WIDTH_SHARE = 0.08         # each hinge smoothed over this share of the reach (a knee over ~1.5 mm)
+assert S1 > KNEE_WIDTH_SHARE / 2          # the hook's knots 1-3 carry no force at rest
 K_REF_N_PER_M = 1e4          # a seat main spring's rate: the penalty's unit (a rate change of K_REF costs 1)
 REFERENCE = "travel_reference_m"
 _SIDES = (("rebound", "p"), ("compression", "n"))
@@ -46,8 +48,10 @@ def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, ref, p0, p
     w = KNEE_WIDTH_SHARE * ref
     h = 0.5 / w                      # ref >= its lower bound > 0
     k1, k2, k3 = S1 * ref, S2 * ref, S3 * ref
-    f = (p0 * hinge(x, 0.0, w, h) + p1 * hinge(x, k1, w, h) + p2 * hinge(x, k2, w, h) + p3 * hinge(x, k3, w, h)
-         - n0 * hinge(-x, 0.0, w, h) - n1 * hinge(-x, k1, w, h) - n2 * hinge(-x, k2, w, h) - n3 * hinge(-x, k3, w, h))
+    # knots 1-3 sit beyond half the rounding width (SHARES[1] > KNEE_WIDTH_SHARE / 2), where the ramp is
+    # exactly 0 at rest: only knot 0's needs its value at rest taken off (half the ramps: compiles faster)
+    f = (p0 * hinge(x, 0.0, w, h) + p1 * ramp(x - k1, w, h) + p2 * ramp(x - k2, w, h) + p3 * ramp(x - k3, w, h)
+         - n0 * hinge(-x, 0.0, w, h) - n1 * ramp(-x - k1, w, h) - n2 * ramp(-x - k2, w, h) - n3 * ramp(-x - k3, w, h))
     return (f,)
 
 
