@@ -200,6 +200,9 @@ def test_a_shape_is_a_diagnosis_candidate_on_records_without_travel():
     raw = fit_candidate(base, get_effect("damper_shape"), blind[0], blind[1], bf, 0, 62, DiagnosisOptions())
     measured = get_effect("damper_shape").references(case.train)["velocity_reference_m_s"]
     assert raw["problem"].fixed_effect["velocity_reference_m_s"] == pytest.approx(measured, rel=0.15)
+    # the train gap the table shows is the misfit alone, comparable with the library's candidates
+    assert raw["problem"].penalty_strength == 0.0 and raw["shape_fit"].strength > 0.0
+    assert raw["fit"].f == raw["problem"].evaluate(raw["fit"].x[None]).F[0] < raw["shape_fit"].fit.f
     k = 200
     base_gap = np.mean([gap(s["seat_acc"][0], r.seat_acc, k)
                         for s, r in zip(bp.with_records(blind[1]).simulate(bf.x[None]), blind[1])])

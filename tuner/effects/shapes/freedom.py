@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -147,7 +147,8 @@ def read(shape_fit: ShapeFit, records, simulated_travel=None):
 
 def fit_shape_candidate(base, effect, train, holdout, baseline_fit, seed: int, opt) -> dict:
     """``tuner.analysis.diagnosis.candidates.fit_candidate``'s answer for a form-free shape (which it
-    hands them to): ``fit_shape`` on train from the baseline's fit, the holdout simulated, and the
+    hands them to): ``fit_shape`` on train from the baseline's fit (its ``fit.f`` and ``problem`` then
+    without the penalty: the train gap the table compares), the holdout simulated, and the
     fit's ``reading`` over the range the TRAIN records cover (simulated travel where none is measured):
     beyond it the shape is its last rate extrapolated, nothing the data said.
     ``opt``: the diagnosis's options (skip_s, fit_tol)."""
@@ -157,6 +158,10 @@ def fit_shape_candidate(base, effect, train, holdout, baseline_fit, seed: int, o
     sf = fit_shape(base, effect, train, baseline_fit.baseline, seed=seed, skip_s=opt.skip_s, tol=opt.fit_tol,
                    simulated_travel=travel)
     sims = sf.problem.with_records(holdout).simulate(sf.fit.x[None, :])
-    return {"effect": effect, "fit": sf.fit, "problem": sf.problem, "n_evaluations": sf.n_evaluations,
+    # the table's train gap is the data's misfit alone, as every other candidate's (the penalty is the fit's)
+    plain = replace(sf.problem, penalty_strength=0.0)
+    j = float(plain.evaluate(sf.fit.x[None, :]).F[0])
+    best = replace(sf.fit, result=replace(sf.fit.result, f=j))
+    return {"effect": effect, "fit": best, "problem": plain, "n_evaluations": sf.n_evaluations + 1,
             "sims": [s["seat_acc"][0] for s in sims], "time_s": time.perf_counter() - t0,
             "shape_fit": sf, "reading": read(sf, train, travel)}
