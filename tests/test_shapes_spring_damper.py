@@ -135,8 +135,8 @@ def test_a_compression_blow_off_is_read_with_its_knee_speed():
     assert (r.place, r.shape) == ("damper", truth_shape), r.sentence
     assert r.numbers["ratio_negative"] == pytest.approx(truth["ratio_negative"], rel=0.3)
     assert "compression blows off above" in r.sentence and "rebound blows off" not in r.sentence
-    knee = float(r.sentence.split("compression blows off above ")[1].split(" m/s")[0])
-    assert knee == pytest.approx(v_knee, rel=0.4)
+    assert r.numbers["blow_off_negative_m_s"] == pytest.approx(v_knee, rel=0.4)
+    assert r.numbers["blow_off_ratio_negative"] == pytest.approx(1 - share, rel=0.25)
 
 
 def test_rebound_over_compression_damping_reads_asymmetric():
@@ -145,6 +145,24 @@ def test_rebound_over_compression_damping_reads_asymmetric():
     assert (r.place, r.shape) == ("damper", "asymmetric"), r.sentence
     assert r.numbers["rate_positive"] / r.numbers["rate_negative"] == pytest.approx((1 + a) / (1 - a), rel=0.25)
     assert "rebound damps" in r.sentence and "blows off" not in r.sentence
+
+
+def test_a_chain_blow_off_on_001s_seat_is_read_on_both_sides():
+    """001's damper sits in series with its bushings; digressive_damping bends the chain's law at a knee
+    damper speed. At constant speed the chain carries C u, u the damper speed: C v up to the knee, then
+    C (v_k + r (v - v_k)), C = C_1 in rebound, C_2 in compression, beside C_s v: each side's rate falls
+    from C_s + C to C_s + r C beyond v_k (the reading's curve holds the refitted chain's C_1, C_2)."""
+    v_k, r_slope = 0.08, 0.35
+    case, sf, r, _ = _fit("damper_shape", "digressive_damping", {"v_knee_m_s": v_k, "slope_ratio": r_slope}, 61,
+                          "seat")
+    tb = case.truth_baseline
+    assert r.place == "damper", r.sentence
+    for side, tag in (("rebound", "positive"), ("compression", "negative")):
+        assert f"{side} blows off above" in r.sentence
+        assert r.numbers[f"blow_off_{tag}_m_s"] == pytest.approx(v_k, rel=0.4)
+        ratio = (tb["C_s"] + r_slope * tb["C_1" if tag == "positive" else "C_2"]) / \
+            (tb["C_s"] + tb["C_1" if tag == "positive" else "C_2"])
+        assert r.numbers[f"blow_off_ratio_{tag}"] == pytest.approx(ratio, rel=0.3)
 
 
 def test_the_knee_is_read_on_001s_seat_too():

@@ -106,7 +106,8 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     numbers |= {"velocity_low_m_s": float(low), "velocity_high_m_s": float(high),
                 "added_share": added_share(force, base)}
     curve = Curve("velocity", "m/s", tuple(map(float, v)), tuple(map(float, force)), tuple(map(float, base)))
-    text = damper_sentence(shape, numbers, (-low, high), v, force) + added_note(numbers["added_share"])
+    numbers |= blow_offs(v, force, (-low, high))
+    text = damper_sentence(shape, numbers, (-low, high)) + added_note(numbers["added_share"])
     return ShapeReading("damper", shape, text, (curve,), numbers)
 
 
@@ -139,21 +140,33 @@ def blow_off(s, ks, top: float):
     return float(np.interp(0.2 * fall[-1], fall, s[i:])), end / peak
 
 
-def damper_sentence(shape: str, n: dict, reach: tuple, v, force) -> str:
-    """A damper's reading in words: each side that blows off with its knee speed and how far its rate
-    falls, a side that is progressive, and which side damps more at the ends of the range, e.g. "the
-    damper: compression blows off above 0.043 m/s (its rate x0.43 beyond); rebound damps 2.5x
-    compression at the ends"; else as ``main_spring.sentence`` reads curves. ``reach``: how far the
-    curve goes each way (compression, rebound; positive)."""
-    parts = []
-    for side, sign, ratio, top in (("rebound", 1.0, n["ratio_positive"], reach[1]),
-                                   ("compression", -1.0, n["ratio_negative"], reach[0])):
-        s, ks = side_rates(v, force, sign)
-        b = blow_off(s, ks, top)
+def blow_offs(v, force, reach: tuple) -> dict:
+    """Each side's blow-off (``blow_off``) as numbers: ``blow_off_positive_m_s`` / ``_negative_m_s``
+    (knee speed, positive) and ``blow_off_ratio_positive`` / ``_negative`` (end rate over peak rate);
+    absent for a side that does not blow off. ``reach``: how far the curve goes each way (compression,
+    rebound; positive)."""
+    out = {}
+    for tag, sign, top in (("positive", 1.0, reach[1]), ("negative", -1.0, reach[0])):
+        b = blow_off(*side_rates(v, force, sign), top)
         if b is not None:
-            parts.append(f"{side} blows off above {_speed(b[0])} (its rate x{b[1]:.2g} beyond)")
-        elif ratio >= FALL:
-            parts.append(f"{side} is progressive (rate x{ratio:.2g} at {_speed(top)})")
+            out[f"blow_off_{tag}_m_s"], out[f"blow_off_ratio_{tag}"] = b
+    return out
+
+
+def damper_sentence(shape: str, n: dict, reach: tuple) -> str:
+    """A damper's reading in words from its numbers (``classify_curve``'s and ``blow_offs``'): each
+    side that blows off with its knee speed and how far its rate falls, a side that is progressive, and
+    which side damps more at the ends of the range, e.g. "the damper: compression blows off above
+    0.043 m/s (its rate x0.43 beyond); rebound damps 2.5x compression at the ends"; else as
+    ``main_spring.sentence`` reads curves. ``reach``: how far the curve goes each way (compression,
+    rebound; positive)."""
+    parts = []
+    for side, tag, top in (("rebound", "positive", reach[1]), ("compression", "negative", reach[0])):
+        if f"blow_off_{tag}_m_s" in n:
+            parts.append(f"{side} blows off above {_speed(n[f'blow_off_{tag}_m_s'])} "
+                         f"(its rate x{n[f'blow_off_ratio_{tag}']:.2g} beyond)")
+        elif n[f"ratio_{tag}"] >= FALL:
+            parts.append(f"{side} is progressive (rate x{n[f'ratio_{tag}']:.2g} at {_speed(top)})")
     k_p, k_n = n["rate_positive"], n["rate_negative"]
     if min(k_p, k_n) > 0 and max(k_p, k_n) / min(k_p, k_n) >= SIDE_RATIO:
         more, less, r = ("rebound", "compression", k_p / k_n) if k_p > k_n else ("compression", "rebound", k_n / k_p)
