@@ -236,9 +236,15 @@ def test_a_reading_says_how_much_of_the_curve_the_shape_adds():
     base = {"K_s1": 1e4, "K_s3": 2e7}
     off = dict(zip(eff.names, eff.off_values()))
     r = read_shape(off, base, {"travel_range_m": (-0.03, 0.03)})
-    assert r.shape == "hardening" and r.numbers["added_share"] == 0.0      # 001's own cubic, no addition
+    # 001's own cubic with no addition: read relative to the baseline's form, no finding
+    assert r.shape == "linear" and r.numbers["added_share"] == 0.0
     assert "adds 0% of the force" in r.sentence
+    assert r.curves[0].force == r.curves[0].baseline and max(r.curves[0].x) == 0.03
     stop = dict(off, k_p3_N_per_m=8e4, k_n3_N_per_m=8e4)                # rate +8 K_s1 beyond 0.9 of the reach
     r = read_shape(stop, {"K_s1": 1e4}, {"travel_range_m": (-0.03, 0.03)})
     assert r.shape == "knee" and 0.0 < r.numbers["added_share"] < 1.0
     assert r.numbers["knee_positive"] == pytest.approx(0.9 * off["travel_reference_m"], rel=0.1)
+    # the diagnosis's context (diagnosis.readings: +-travel_max_m) through shapes.read reads the same
+    from tuner.effects.shapes import read as read_member
+    same = read_member(eff, stop, {"K_s1": 1e4}, {"travel_max_m": 0.03, "velocity_max_m_s": 0.3, "fs_hz": 200.0})
+    assert (same.shape, same.sentence) == (r.shape, r.sentence)

@@ -9,8 +9,9 @@ the sides differ freely (asymmetry). V is the reach of the train records' travel
 damping (a force-stage effect: C_s v, and 001's damper chain in series with its bushings).
 Read back as the total damping force (``damping_force``): C_s v plus the chain's steady-state force
 C_1 v (rebound) / C_2 v (compression) -- at constant velocity the bushing deflection settles at
-y = C v / K_b and carries C v; the chain's bushing lag (the force's phase at speed) is not in a
-force-velocity curve -- plus F(v).
+y = C v / K_b and carries C v (``library.steady_damper_force``); the chain's bushing lag (the force's
+phase at speed) is not in a force-velocity curve -- plus F(v), classified relative to the baseline's
+own form as the library's readings are (001's C_1 != C_2 is no finding).
 
 Why these shares (0, 0.15, 0.3, 0.6 of the reach), denser at low speed than the spring's: a seat's
 relative velocity is concentrated at low speed (median ~ a quarter of the reach, measured on
@@ -27,7 +28,7 @@ from ..base import Effect, EffectParameter
 from ..base import rounded_ramp as ramp
 from ..base import smooth_hinge as hinge
 from .knots import shape_force, side_grid, steepest_added_rate
-from .main_spring import added_note, added_share, sentence
+from .main_spring import added_note, added_share, reach, sentence
 from .reading import END_SHARE, RATE_CHANGE, SIDE_RATIO, Curve, ShapeReading, classify_curve
 
 NAME = "damper_shape"
@@ -78,13 +79,12 @@ def references(records, simulated_travel=None) -> dict:
 
 
 def damping_force(v, values: dict, baseline: dict):
-    """(total, baseline) damper force [N] at relative velocities ``v`` [m/s]: C_s v, the chain's
-    steady-state C_1 v / C_2 v where it carries force (K_b > 0; seat_linear's chain carries none), and
-    the shape's F(v)."""
+    """(total, baseline) damper force [N] at relative velocities ``v`` [m/s]: the baseline's settled
+    damping (``library.steady_damper_force``: C_s v, and the chain's C_1 v / C_2 v where it carries
+    force) plus the shape's F(v)."""
+    from .library import steady_damper_force
     v = np.asarray(v, dtype=float)
-    base = baseline.get("C_s", 0.0) * v
-    if baseline.get("K_b", 0.0) > 0:
-        base = base + np.where(v >= 0, baseline.get("C_1", 0.0), baseline.get("C_2", 0.0)) * v
+    base = steady_damper_force(baseline, v)
     n = len(SHARES)
     c = [values[k] for k in COEFFICIENTS]
     return base + shape_force(v, values[REFERENCE], SHARES, KNEE_WIDTH_SHARE, c[:n], c[n:]), base
@@ -95,18 +95,20 @@ def _speed(value_m_s: float) -> str:
 
 
 def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
-    """The total damper force over ``context["velocity_range_m_s"]`` ((lowest, highest) travel rate of
-    the records, ``knots.record_reach``; default +-the reference) classified and said ("compression
-    blows off above 0.05 m/s ...")."""
-    ref = values[REFERENCE]
-    low, high = context.get("velocity_range_m_s") or (-ref, ref)
+    """The total damper force over the records' travel rate, ``context["velocity_range_m_s"]``
+    ((lowest, highest), ``knots.record_reach``) or +-``context["velocity_max_m_s"]``
+    (``diagnosis.readings``), classified relative to the baseline's own form (001's C_1 != C_2 is no
+    finding) and said ("compression blows off above 0.05 m/s ..."); the blow-offs are read on the
+    same relative curve (a side's rate scaled by one constant: its knee and fall unchanged)."""
+    from .reading import relative_to
+    low, high = reach(context, "velocity_range_m_s", "velocity_max_m_s", values[REFERENCE])
     v = side_grid(low, high)
     force, base = damping_force(v, values, baseline)
-    shape, numbers = classify_curve(v, force, against="velocity")
+    shape, numbers = classify_curve(v, force, against="velocity", baseline=base)
     numbers |= {"velocity_low_m_s": float(low), "velocity_high_m_s": float(high),
                 "added_share": added_share(force, base)}
+    numbers |= blow_offs(v, relative_to(v, force, base), (-low, high))
     curve = Curve("velocity", "m/s", tuple(map(float, v)), tuple(map(float, force)), tuple(map(float, base)))
-    numbers |= blow_offs(v, force, (-low, high))
     text = damper_sentence(shape, numbers, (-low, high)) + added_note(numbers["added_share"])
     return ShapeReading("damper", shape, text, (curve,), numbers)
 

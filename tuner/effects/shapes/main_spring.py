@@ -6,7 +6,8 @@ a_j [N/m]: the rate change at knot s_j X in rebound (x > 0), b_j in compression 
 hardens, negative softens. X is the reach of the train records' travel (``knots.reference_from_records``),
 fixed during the fit, so the knots follow the data. The fit is regularised (``penalty``: a ridge on
 the rate changes against a seat spring's rate) with the strength chosen on held-out data
-(``freedom``), and read back as the total spring force K_s1 x + K_s3 x^3 + F(x) (``read_shape``).
+(``freedom``), and read back as the total spring force K_s1 x + K_s3 x^3 + F(x), classified relative
+to the baseline's own form (``read_shape``; 001's cubic is no finding, as in the library's readings).
 
 Why hinges with a knot at zero: a knot at 0 with different a_0, b_0 is a rate that differs by side
 (asymmetry at small travel); equal a_0 = b_0 is a change of K_s1, which the baseline holds too, and
@@ -76,23 +77,38 @@ def references(records, simulated_travel=None) -> dict:
 
 
 def spring_force(x, values: dict, baseline: dict):
-    """(total, baseline) main spring force [N] at travels ``x`` [m]."""
+    """(total, baseline) main spring force [N] at travels ``x`` [m]: the baseline's spring as 001's
+    equations write it (``library.seat_spring_force``: K_s1 x + K_s3 x^3) plus the shape's."""
+    from .library import seat_spring_force
     x = np.asarray(x, dtype=float)
-    base = baseline.get("K_s1", 0.0) * x + baseline.get("K_s3", 0.0) * x ** 3
+    base = seat_spring_force(baseline, x)
     n = len(SHARES)
     c = [values[k] for k in COEFFICIENTS]
     return base + shape_force(x, values[REFERENCE], SHARES, KNEE_WIDTH_SHARE, c[:n], c[n:]), base
 
 
+def reach(context: dict, range_key: str, max_key: str, reference: float) -> tuple:
+    """(lowest, highest) of the curve's range from ``context``: its per-side ``range_key`` (this
+    package's ``knots.record_reach``), else +-``max_key`` (the diagnosis's ``reading_context``), else
+    +-the shape's own reference."""
+    context = context or {}
+    if context.get(range_key):
+        low, high = context[range_key]
+        return float(low), float(high)
+    top = float(context.get(max_key) or reference)
+    return -top, top
+
+
 def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
-    """The total spring force over ``context["travel_range_m"]`` ((lowest, highest) travel of the
-    records, ``knots.record_reach``; default +-the reference) classified (``reading.classify_curve``)
-    and said with its knee and rate ratios at the ends."""
-    ref = values[REFERENCE]
-    low, high = context.get("travel_range_m") or (-ref, ref)
+    """The total spring force over the records' travel, ``context["travel_range_m"]`` ((lowest,
+    highest), ``knots.record_reach``) or +-``context["travel_max_m"]`` (``diagnosis.readings``), classified
+    relative to the baseline's own form (``reading.classify_curve(baseline=...)``, as the library's
+    readings: 001's cubic is no finding) and said with its knee and rate ratios at the ends."""
+    from .library import rest_rate
+    low, high = reach(context, "travel_range_m", "travel_max_m", values[REFERENCE])
     x = side_grid(low, high)
     force, base = spring_force(x, values, baseline)
-    shape, numbers = classify_curve(x, force)
+    shape, numbers = classify_curve(x, force, baseline=base, rest_rate=rest_rate(baseline))
     numbers |= {"travel_low_m": float(low), "travel_high_m": float(high), "added_share": added_share(force, base)}
     curve = Curve("deflection", "m", tuple(map(float, x)), tuple(map(float, force)), tuple(map(float, base)))
     text = sentence("main spring", shape, numbers, (-low, high), mm, "travel") + added_note(numbers["added_share"])
