@@ -228,6 +228,16 @@ def test_a_shape_is_a_diagnosis_candidate_on_records_without_travel():
     assert shape_gap < 0.3 * base_gap
     r = raw["reading"]
     assert r.place == "damper" and "compression blows off above" in r.sentence, r.sentence
+    # a ladder rung on top of the shape (a fault added) keeps the shape's knots at the records' reach
+    from tuner.effects.faults import FAULTS
+    from tuner.effects.sets import EffectSet
+    gain = FAULTS["gain_error"]
+    rung = fit_candidate(base, EffectSet((get_effect("damper_shape"), gain)), blind[0], blind[1], raw["fit"], 0, 62,
+                         DiagnosisOptions(), added=gain)
+    assert rung["problem"].fixed_effect["velocity_reference_m_s"] == pytest.approx(
+        raw["problem"].fixed_effect["velocity_reference_m_s"], rel=0.05)
+    assert rung["problem"].n_effect == 8 + gain.n_params
+    assert rung["fit"].f <= raw["fit"].f * 1.01
 
 
 def test_a_reading_says_how_much_of_the_curve_the_shape_adds():

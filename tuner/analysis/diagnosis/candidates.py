@@ -33,13 +33,18 @@ def fit_candidate(base, effect, train, holdout, baseline_fit, seed_key, seed, op
         from ...effects.shapes.freedom import fit_shape_candidate
         return fit_shape_candidate(base, effect, train, holdout, baseline_fit, seed, opt)
     t0 = time.perf_counter()
-    problem = EffectProblem(base, effect, tuple(train), opt.skip_s)
-    n_new = effect.n_params if added is None else added.n_params
+    # a set holding a form-free shape (a ladder rung) keeps the shape's knots at the train records' reach
+    from ...effects.shapes.freedom import set_references
+    fixed = set_references(effect, base, tuple(train), baseline_fit.baseline, opt.skip_s)
+    problem = EffectProblem(base, effect, tuple(train), opt.skip_s, fixed_effect=fixed)
+    new = effect if added is None else added
+    free = np.array([p.name not in fixed for p in new.parameters], dtype=bool)
+    n_new = int(free.sum())
     nb = len(problem.lower) - n_new
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=spawn_key or (7, seed_key)))
     lo, hi = problem.lower[nb:], problem.upper[nb:]
     scan = np.vstack([problem.x0[nb:], lo + rng.random((opt.n_scan, n_new)) * (hi - lo)])
-    shape = (effect if added is None else added).shape_mask()
+    shape = new.shape_mask()[free]
     if shape.any():             # the second half of the scan searches the simpler form (EffectParameter.shape)
         scan[1 + opt.n_scan // 2:, shape] = problem.x0[nb:][shape]
     X = np.hstack([np.repeat(baseline_fit.x[None, :], len(scan), axis=0), scan])
@@ -75,10 +80,11 @@ def simplest_form(problem, best, tol: float):
     records never reach leaves its clearance free, the polish wanders off along it (to a stop 5x
     further out, measured), and the holdout, which does reach it, then sees no stop; the simpler
     form is the one to extrapolate with."""
-    shape = np.flatnonzero(problem.effect.shape_mask())
+    free = np.array([p.name not in problem.fixed_effect for p in problem.effect.parameters], dtype=bool)
+    shape = np.flatnonzero(problem.effect.shape_mask()[free])     # indices among the free coordinates
     if not shape.size:
         return best
-    nb = len(problem.lower) - problem.effect.n_params
+    nb = len(problem.lower) - problem.n_effect
     x, f = best.x.copy(), best.f
     for i in shape:
         if x[nb + i] == problem.x0[nb + i]:

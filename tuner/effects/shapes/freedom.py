@@ -86,6 +86,26 @@ def baseline_travel(baseline, baseline_x, records, skip_s: float = 1.0):
     return [s["travel"][0] for s in prob.simulate(np.asarray(baseline_x, dtype=float)[None, :], outputs=("travel",))]
 
 
+def set_references(candidate, baseline, train, baseline_si: dict, skip_s: float = 1.0) -> dict:
+    """The fixed references {parameter: SI} of the form-free shapes among ``candidate``'s members (an
+    ``Effect`` or an ``EffectSet``; {} without shapes), on ``train``: what a ladder rung holding a shape
+    fits with, so that the shape's knots stay at the records' reach (records without travel: the
+    simulated travel of the baseline at ``baseline_si``, the rung's start)."""
+    from ..sets import members
+    shapes = [m for m in members(candidate) if getattr(m, "references", None) is not None]
+    if not shapes:
+        return {}
+    travel = None
+    if not all(getattr(r, "travel", None) is not None for r in train):
+        from .. import NONE
+        prob = EffectProblem(baseline, NONE, tuple(train), skip_s)
+        travel = baseline_travel(baseline, prob.to_search(baseline_si), train, skip_s)
+    out = {}
+    for m in shapes:
+        out |= m.references(train, travel)
+    return out
+
+
 def _start(problem: EffectProblem, baseline_si: dict) -> np.ndarray:
     """The baseline's fitted point with the shape off (all rate changes 0)."""
     return problem.to_search(baseline_si, problem.effect.off_values())
