@@ -52,6 +52,25 @@ def test_off_reproduces_the_baseline_exactly(name):
                 assert np.array_equal(got[out], ref[out]), (name, baseline.name, out)
 
 
+@pytest.mark.parametrize("name, against", [("main_spring_shape", "x"), ("damper_shape", "v")])
+def test_the_read_curve_is_the_kernels_force(name, against):
+    """The readings' numpy sum (``knots.shape_force``) and the kernel's hook give the same force: what is
+    read is what was simulated."""
+    from tuner.effects.shapes import damper, main_spring
+    mod = main_spring if name == "main_spring_shape" else damper
+    eff = get_effect(name)
+    rng = np.random.default_rng(63)
+    values = eff.off_values()
+    values[0] *= 0.8
+    values[1:] = rng.uniform(-3e3, 3e4, 8) if name == "main_spring_shape" else rng.uniform(-500, 1500, 8)
+    u = np.linspace(-2.0, 2.0, 401) * values[0]
+    hook = [mod.hook(ui if against == "x" else 0.0, ui if against == "v" else 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                     0.0, 0.0, 0.0, 0.0, *values)[0] for ui in u]
+    base = {"K_s1": 0.0, "K_s3": 0.0, "C_s": 0.0}
+    total, _ = (mod.spring_force if against == "x" else mod.damping_force)(u, dict(zip(eff.names, values)), base)
+    np.testing.assert_allclose(total, hook, rtol=1e-12, atol=1e-9)
+
+
 def test_fixed_effect_parameters_are_no_coordinates_and_the_penalty_adds_rows():
     rec = Recording.from_base_acc(band_noise(4.0, 2.0, seed=62), 200.0)
     eff = get_effect("main_spring_shape")

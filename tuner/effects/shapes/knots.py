@@ -23,18 +23,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..base import smooth_hinge
 
 REFERENCE_PERCENTILE = 99.0     # of |travel| (|rate|) over the train records: the reach of the data
                                 # (the largest sample is one peak; the 99th is what a few hundred
                                 # samples reach, where a fitted rate change is still pinned by data)
 
 
-hinge = smooth_hinge          # the kernel's (tuner.effects.base, so the cache hash covers it)
-
-
 def hinge_np(u, knot, width):
-    """``hinge`` on arrays (the same formula, for readings)."""
+    """``tuner.effects.base.smooth_hinge`` (the kernel's, there so that the kernel cache's hash covers it)
+    on arrays: the same formula, for readings."""
     def ramp(d):
         c = np.clip(d + 0.5 * width, 0.0, width)
         return c * c * (0.5 / width) + np.maximum(d - 0.5 * width, 0.0)
