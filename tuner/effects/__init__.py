@@ -10,7 +10,9 @@ Names: ``end_stop``, ``free_play``, ``payload_compliance``, ``digressive_damping
 ``hysteresis``, ``frame_mode``; and, for simpler baselines than 001's (``seat_linear``),
 ``coulomb_friction``, ``cubic_stiffness``, ``asymmetric_damping``, ``bushing_compliance``; and, for both,
 ``asymmetric_stiffness`` (an even spring force). Measurement faults (``faults``: gain_error, time_skew,
-base_drift) are candidates beside them.
+base_drift) are candidates beside them. The form-free shapes (``tuner.effects.shapes``: ``main_spring_shape``,
+``damper_shape``) are found by ``get_effect`` and offered by ``candidates_for`` when named (``FORM_FREE``),
+not by default.
 """
 from __future__ import annotations
 
