@@ -30,8 +30,8 @@ def _baseline_row(baseline):
 
 
 def test_shapes_are_registered_but_not_default_candidates():
-    assert tuple(SHAPE_EFFECTS) == SHAPE_NAMES
-    assert {e.place for e in SHAPE_EFFECTS.values()} == {"pivots", "damper_mount", "cushion"} <= set(PLACES)
+    assert tuple(SHAPE_EFFECTS)[:len(SHAPE_NAMES)] == SHAPE_NAMES      # other shapes of shapes/ follow them
+    assert {SHAPE_EFFECTS[n].place for n in SHAPE_NAMES} == {"pivots", "damper_mount", "cushion"} <= set(PLACES)
     assert not set(SHAPE_EFFECTS) & set(EFFECTS)            # the lead wires them in after measuring cost
     for eff in SHAPE_EFFECTS.values():
         assert eff.read_shape is not None and eff.module.startswith("tuner.effects.shapes.")

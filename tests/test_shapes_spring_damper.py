@@ -22,21 +22,22 @@ from tuner.io.recording import Recording
 from helpers import band_noise
 
 OUTPUTS = ("seat_acc", "travel", "rel_vel")
+MINE = ("main_spring_shape", "damper_shape")          # this file's shapes (shapes/ holds others too)
 
 
 # ----------------------------------------------------------------------------------------- declarations
 def test_shapes_are_found_and_offered_but_not_default_candidates():
-    assert set(FORM_FREE) == {"main_spring_shape", "damper_shape"} <= set(SHAPE_EFFECTS)
+    assert set(MINE) <= set(FORM_FREE) == set(SHAPE_EFFECTS)
     assert not set(FORM_FREE) & set(EFFECT_NAMES)               # the default candidates stay the library's
     for baseline in ("seat", "seat_linear"):
-        cands, skipped = candidates_for(baseline, FORM_FREE)
-        assert {e.name for e in cands} == set(FORM_FREE) and not skipped
+        cands, skipped = candidates_for(baseline, MINE)
+        assert {e.name for e in cands} == set(MINE) and not skipped
     assert get_effect("main_spring_shape").place == "main_spring"
     assert get_effect("damper_shape").place == "damper"
-    assert all(e.read_shape and e.penalty and e.references for e in SHAPE_EFFECTS.values())
+    assert all(get_effect(n).read_shape and get_effect(n).penalty and get_effect(n).references for n in MINE)
 
 
-@pytest.mark.parametrize("name", FORM_FREE)
+@pytest.mark.parametrize("name", MINE)
 def test_off_reproduces_the_baseline_exactly(name):
     base_acc = band_noise(6.0, 2.0, seed=61)
     eff = get_effect(name)

@@ -4,7 +4,10 @@ A fitted shape is read over the travel, speeds, accelerations and band the recor
 a range picked per case: outside it the fit says nothing. Keys (SI): ``travel_max_m`` (largest
 |travel|), ``velocity_max_m_s`` (largest |relative velocity|, the travel's central difference),
 ``seat_acc_max_m_s2`` (largest |seat acceleration|), ``fs_hz``, ``band_hz`` ((low, high): the input
-band, default 0.5 Hz to the smaller of 30 Hz and 0.4 fs). A reader given fewer keys falls back on
+band, default 0.5 Hz to the smaller of 30 Hz and 0.4 fs), ``travel_range_m`` and ``velocity_range_m_s``
+((low, high), low < 0 < high: each side's own reach; a seat that never reaches 20 mm in rebound says
+nothing of its rate there, and ``main_spring``/``damper`` read both sides only as far as the shorter
+goes). A reader given fewer keys falls back on
 ``DEFAULT_TRAVEL_M`` and ``DEFAULT_VELOCITY_M_S`` (those of ``shapes.library`` on main: 20 mm,
 0.3 m/s) and, for the acceleration, on ``acceleration_scale``: what a sine of those ranges reaches.
 """
@@ -51,8 +54,10 @@ def reading_context(records, skip: int = 0, simulated_travel=None) -> dict:
     if not travel:
         raise ValueError("a reading context needs records with travel, or the simulated travel")
     seat = [np.asarray(r.seat_acc, dtype=float)[skip:] for r in records if r.seat_acc is not None]
-    out = {"travel_max_m": _reach(travel), "velocity_max_m_s": _reach([np.gradient(t) * fs for t in travel]),
-           "fs_hz": fs, "band_hz": (BAND_LOW_HZ, min(BAND_HIGH_HZ, 0.4 * fs))}
+    rate = [np.gradient(t) * fs for t in travel]
+    out = {"travel_max_m": _reach(travel), "velocity_max_m_s": _reach(rate),
+           "fs_hz": fs, "band_hz": (BAND_LOW_HZ, min(BAND_HIGH_HZ, 0.4 * fs)),
+           "travel_range_m": _side_reach(travel), "velocity_range_m_s": _side_reach(rate)}
     if seat:
         out["seat_acc_max_m_s2"] = _reach(seat)
     return out
@@ -60,3 +65,13 @@ def reading_context(records, skip: int = 0, simulated_travel=None) -> dict:
 
 def _reach(signals) -> float:
     return float(np.percentile(np.abs(np.concatenate(signals)), RANGE_PERCENTILE))
+
+
+def _side_reach(signals) -> tuple[float, float]:
+    """(low, high): the RANGE_PERCENTILE of each side's magnitude, signed; a side the signals never
+    reach gets a thousandth of the other's (a range must hold both signs)."""
+    x = np.concatenate(signals)
+    lo = float(np.percentile(-x[x < 0], RANGE_PERCENTILE)) if np.any(x < 0) else 0.0
+    hi = float(np.percentile(x[x > 0], RANGE_PERCENTILE)) if np.any(x > 0) else 0.0
+    top = max(lo, hi)
+    return -max(lo, 1e-3 * top), max(hi, 1e-3 * top)

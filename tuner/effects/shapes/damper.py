@@ -96,7 +96,7 @@ def _speed(value_m_s: float) -> str:
 
 def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     """The total damper force over the records' travel rate, ``context["velocity_range_m_s"]``
-    ((lowest, highest), ``knots.record_reach``) or +-``context["velocity_max_m_s"]``
+    ((lowest, highest), ``shapes.context.reading_context``) or +-``context["velocity_max_m_s"]``
     (``diagnosis.readings``), classified relative to the baseline's own form (001's C_1 != C_2 is no
     finding) and said ("compression blows off above 0.05 m/s ..."); the blow-offs are read on the
     same relative curve (a side's rate scaled by one constant: its knee and fall unchanged)."""

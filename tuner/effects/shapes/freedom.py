@@ -35,7 +35,6 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..problem import EffectProblem, Fit, fit
-from .knots import record_reach
 
 STRENGTHS = (1e-3, 1e-4, 1e-5, 1e-6)  # strongest first: the warm-start order
 FOLD_ITERATIONS = 25                  # a fold's polish: the choice needs the scores' order, not 7 digits
@@ -157,12 +156,13 @@ def polish_from(problem: EffectProblem, x0, seed: int, tol: float, max_iteration
     return fit(problem, seed=seed, starts=[x0], tol=tol, max_iterations=max_iterations)
 
 
-def read(shape_fit: ShapeFit, records, simulated_travel=None):
-    """The fitted shape read over the range ``records`` cover (``knots.record_reach``: the context
-    ``read_shape`` is given): a ``reading.ShapeReading``."""
-    context = record_reach(records, simulated_travel)
+def read(shape_fit: ShapeFit, records, simulated_travel=None, skip: int = 0):
+    """The fitted shape read over the range ``records`` cover after sample ``skip``
+    (``shapes.context.reading_context``, the diagnosis's one context; its per-side ranges): a
+    ``reading.ShapeReading``."""
+    from .context import reading_context
     f = shape_fit.fit
-    return shape_fit.problem.effect.read_shape(f.effect, f.baseline, context)
+    return shape_fit.problem.effect.read_shape(f.effect, f.baseline, reading_context(records, skip, simulated_travel))
 
 
 def fit_shape_candidate(base, effect, train, holdout, baseline_fit, seed: int, opt) -> dict:
@@ -184,4 +184,4 @@ def fit_shape_candidate(base, effect, train, holdout, baseline_fit, seed: int, o
     best = replace(sf.fit, result=replace(sf.fit.result, f=j))
     return {"effect": effect, "fit": best, "problem": plain, "n_evaluations": sf.n_evaluations + 1,
             "sims": [s["seat_acc"][0] for s in sims], "time_s": time.perf_counter() - t0,
-            "shape_fit": sf, "reading": read(sf, train, travel)}
+            "shape_fit": sf, "reading": read(sf, train, travel, int(round(opt.skip_s * train[0].fs_hz)))}

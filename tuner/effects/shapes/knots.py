@@ -84,22 +84,6 @@ def reference_from_records(records, signal: str, simulated=None) -> float:
     return ref
 
 
-def record_reach(records, simulated=None) -> dict:
-    """The reading context of a set of records (``read_shape``'s ``context``): ``travel_range_m``, the
-    lowest and highest travel [m] (compression < 0 < rebound), and ``velocity_range_m_s``, the lowest
-    and highest travel rate [m/s], over all ``records`` (a record's simulated travel where it has none):
-    the range a fitted curve is drawn and classified over, each side as far as the data go (a seat that
-    never reaches 20 mm in rebound says nothing of its rate there)."""
-    t_lo = t_hi = v_lo = v_hi = 0.0
-    for i, rec in enumerate(records):
-        t = getattr(rec, "travel", None)
-        t = np.asarray(simulated[i] if t is None else t, dtype=float)
-        rate = np.gradient(t, 1.0 / rec.fs_hz)
-        t_lo, t_hi = min(t_lo, float(t.min())), max(t_hi, float(t.max()))
-        v_lo, v_hi = min(v_lo, float(rate.min())), max(v_hi, float(rate.max()))
-    return {"travel_range_m": (t_lo, t_hi), "velocity_range_m_s": (v_lo, v_hi)}
-
-
 def side_grid(low: float, high: float, n: int = 40) -> np.ndarray:
     """``reading.curve_grid`` with each side as far as its own end: n points a side, log-spaced from
     0.5 % of that side's reach, and zero (low < 0 < high)."""

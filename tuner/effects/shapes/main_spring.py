@@ -12,8 +12,12 @@ to the baseline's own form (``read_shape``; 001's cubic is no finding, as in the
 Why hinges with a knot at zero: a knot at 0 with different a_0, b_0 is a rate that differs by side
 (asymmetry at small travel); equal a_0 = b_0 is a change of K_s1, which the baseline holds too, and
 the ridge keeps the shape from taking it (the baseline's own parameter is not penalised). Four knots
-a side (0, 0.3, 0.6, 0.9 of the reach) resolve a knee to about a third of the reach and keep the
-candidate at 8 fitted parameters (each one more simulated row in every Jacobian).
+a side keep the candidate at 8 fitted parameters (each one more simulated row in every Jacobian):
+at 0, 0.5, 0.7 and 0.9 of the reach, 0.2 apart in the outer half, where stops and knees sit (a stop
+inside half the reach would be hit all the time), closer than the classifier's KNEE_SPAN (0.25 of the
+range), so a knee between two knots still reads as a knee. Measured: knots at 0, 0.3, 0.6, 0.9 read a
+14.4 mm stop on 001's seat as "hardening" over the records' 17 mm (P99.5); these read it "knee", and
+stops at 8, 12, 14 and 18 mm at 6.9, 12-13, 13-14 and 15.6 mm.
 Off: all a_j = b_j = 0 (F = 0 exactly, whatever X).
 """
 from __future__ import annotations
@@ -28,7 +32,7 @@ from .knots import shape_force, side_grid, steepest_added_rate
 from .reading import Curve, ShapeReading, classify_curve, mm
 
 NAME = "main_spring_shape"
-SHARES = (0.0, 0.3, 0.6, 0.9)
+SHARES = (0.0, 0.5, 0.7, 0.9)
 _, S1, S2, S3 = SHARES          # numba reads module globals as constants
 KNEE_WIDTH_SHARE = 0.08         # each hinge smoothed over this share of the reach (a knee over ~1.5 mm)
 assert S1 > KNEE_WIDTH_SHARE / 2          # the hook's knots 1-3 carry no force at rest
@@ -88,20 +92,24 @@ def spring_force(x, values: dict, baseline: dict):
 
 
 def reach(context: dict, range_key: str, max_key: str, reference: float) -> tuple:
-    """(lowest, highest) of the curve's range from ``context``: its per-side ``range_key`` (this
-    package's ``knots.record_reach``), else +-``max_key`` (the diagnosis's ``reading_context``), else
-    +-the shape's own reference."""
+    """(lowest, highest) of the curve's range from ``context`` (``shapes.context.reading_context``):
+    +- the shorter side's reach of its per-side ``range_key``, else +-``max_key``, else +-the shape's
+    own reference. Why the shorter side: the classifier compares the sides' end rates at the same
+    |x|, as far as both sides have data -- a symmetric stop read to 17 mm in rebound and 19 mm in
+    compression read "asymmetric" (the rebound end fell on the knee), and a gas-law spring read to
+    the compression side's 25 mm on the rebound side too was judged where no record went."""
     context = context or {}
     if context.get(range_key):
         low, high = context[range_key]
-        return float(low), float(high)
-    top = float(context.get(max_key) or reference)
+        top = min(-float(low), float(high))
+    else:
+        top = float(context.get(max_key) or reference)
     return -top, top
 
 
 def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     """The total spring force over the records' travel, ``context["travel_range_m"]`` ((lowest,
-    highest), ``knots.record_reach``) or +-``context["travel_max_m"]`` (``diagnosis.readings``), classified
+    highest), ``shapes.context.reading_context``) or +-``context["travel_max_m"]`` (``diagnosis.readings``), classified
     relative to the baseline's own form (``reading.classify_curve(baseline=...)``, as the library's
     readings: 001's cubic is no finding) and said with its knee and rate ratios at the ends."""
     from .library import rest_rate
