@@ -63,7 +63,8 @@ def test_the_read_curve_is_the_kernels_force(name, against):
     rng = np.random.default_rng(63)
     values = eff.off_values()
     values[0] *= 0.8
-    values[1:] = rng.uniform(-3e3, 3e4, 8) if name == "main_spring_shape" else rng.uniform(-500, 1500, 8)
+    n = eff.n_params - 1
+    values[1:] = rng.uniform(-3e3, 3e4, n) if name == "main_spring_shape" else rng.uniform(-500, 1500, n)
     u = np.linspace(-2.0, 2.0, 401) * values[0]
     hook = [mod.hook(ui if against == "x" else 0.0, ui if against == "v" else 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
                      0.0, 0.0, 0.0, 0.0, *values)[0] for ui in u]
@@ -85,7 +86,7 @@ def test_fixed_effect_parameters_are_no_coordinates_and_the_penalty_adds_rows():
     assert e["travel_reference_m"] == 0.02 and e["k_p2_N_per_m"] == 3e3     # the fixed value, not the given
     strong = EffectProblem(get_baseline("seat"), eff, (rec,), fixed_effect={"travel_reference_m": 0.02},
                            penalty_strength=0.1)
-    ridge = 0.1 * ((3e3 / 1e4) ** 2 + (1e3 / 1e4) ** 2)
+    ridge = 0.1 * ((3e3 / 1e4) ** 2 + (1e3 / 1e4) ** 2)              # rate changes over K_REF
     assert strong.evaluate(x[None]).F[0] == pytest.approx(plain.evaluate(x[None]).F[0] + ridge, rel=1e-12)
     with pytest.raises(ValueError, match="fixed_effect"):
         EffectProblem(get_baseline("seat"), eff, (rec,), fixed_effect={"gap_m": 0.01})
@@ -270,7 +271,9 @@ def test_a_reading_says_how_much_of_the_curve_the_shape_adds():
     assert r.shape == "linear" and r.numbers["added_share"] == 0.0
     assert "adds 0% of the force" in r.sentence
     assert r.curves[0].force == r.curves[0].baseline and max(r.curves[0].x) == 0.03
-    stop = dict(off, k_p3_N_per_m=8e4, k_n3_N_per_m=8e4)                # rate +8 K_s1 beyond 0.9 of the reach
+    from tuner.effects.shapes.main_spring import SHARES
+    last = len(SHARES) - 1                                             # the knot at 0.9 of the reach
+    stop = dict(off, **{f"k_p{last}_N_per_m": 8e4, f"k_n{last}_N_per_m": 8e4})      # rate +8 K_s1 beyond it
     r = read_shape(stop, {"K_s1": 1e4}, {"travel_range_m": (-0.03, 0.03)})
     assert r.shape == "knee" and 0.0 < r.numbers["added_share"] < 1.0
     assert r.numbers["knee_positive"] == pytest.approx(0.9 * off["travel_reference_m"], rel=0.1)

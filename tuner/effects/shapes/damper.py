@@ -68,7 +68,8 @@ def fastest_rate(coef, eff, fscale):
 
 
 def penalty(eff_si) -> np.ndarray:
-    """(N, 9) effect values -> (N, 8) rows: the damping-rate changes over C_REF (a ridge, as the spring's)."""
+    """(N, 1 + 2 n) effect values -> (N, 2 n) rows: the damping-rate changes over C_REF (a ridge, as the
+    spring's)."""
     return np.atleast_2d(np.asarray(eff_si, dtype=float))[:, 1:] / C_REF_N_S_PER_M
 
 

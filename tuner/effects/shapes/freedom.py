@@ -1,7 +1,7 @@
 """A form-free shape's fit: its knots at the train records' reach, its roughness penalty's strength
 chosen on held-out train data, then one fit on all train records at that strength.
 
-Why a held-out choice: a shape of 8 rate changes can follow noise as well as an effect; the ridge
+Why a held-out choice: a shape of 8-10 rate changes can follow noise as well as an effect; the ridge
 (``Effect.penalty``) keeps every change that the data do not pay for near zero, and how hard it
 does so must not be set by hand per case. Folds: every train record cut in its two halves in time,
 fit on all first halves and score on all second halves, then the other way round (one record or

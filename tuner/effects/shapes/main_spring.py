@@ -11,13 +11,16 @@ to the baseline's own form (``read_shape``; 001's cubic is no finding, as in the
 
 Why hinges with a knot at zero: a knot at 0 with different a_0, b_0 is a rate that differs by side
 (asymmetry at small travel); equal a_0 = b_0 is a change of K_s1, which the baseline holds too, and
-the ridge keeps the shape from taking it (the baseline's own parameter is not penalised). Four knots
-a side keep the candidate at 8 fitted parameters (each one more simulated row in every Jacobian):
-at 0, 0.5, 0.7 and 0.9 of the reach, 0.2 apart in the outer half, where stops and knees sit (a stop
-inside half the reach would be hit all the time), closer than the classifier's KNEE_SPAN (0.25 of the
-range), so a knee between two knots still reads as a knee. Measured: knots at 0, 0.3, 0.6, 0.9 read a
-14.4 mm stop on 001's seat as "hardening" over the records' 17 mm (P99.5); these read it "knee", and
-stops at 8, 12, 14 and 18 mm at 6.9, 12-13, 13-14 and 15.6 mm.
+the ridge keeps the shape from taking it (the baseline's own parameter is not penalised). Five knots
+a side, 10 fitted parameters (each one more simulated row in every Jacobian): at 0, 0.3, 0.5, 0.7
+and 0.9 of the reach, 0.2 apart in the outer half, where stops and knees sit (a stop inside half the
+reach would be hit all the time), closer than the classifier's KNEE_SPAN (0.25 of the range), so a
+knee between two knots still reads as a knee. Measured on blind cases (2 x 20 s): knots at 0, 0.3,
+0.6, 0.9 read a 14.4 mm stop on 001's seat as "hardening" over the records' 17 mm (P99.5); at 0,
+0.5, 0.7, 0.9 it read "knee" but a gas-law spring's holdout gap rose from 2e-4 to 7e-4 (nothing
+between 0 and half the reach); these five do both (stops at 8, 12, 14.4 and 18 mm read beyond 7.0,
+11.6-12.8, 12-13 and 15.6 mm: the 20 % point of a rise the hinges round off), for a kernel compile of
+9.5 s CPU against 7.1 s with four.
 Off: all a_j = b_j = 0 (F = 0 exactly, whatever X).
 """
 from __future__ import annotations
@@ -32,8 +35,8 @@ from .knots import shape_force, side_grid, steepest_added_rate
 from .reading import Curve, ShapeReading, classify_curve, mm
 
 NAME = "main_spring_shape"
-SHARES = (0.0, 0.5, 0.7, 0.9)
-_, S1, S2, S3 = SHARES          # numba reads module globals as constants
+SHARES = (0.0, 0.3, 0.5, 0.7, 0.9)
+_, S1, S2, S3, S4 = SHARES          # numba reads module globals as constants
 KNEE_WIDTH_SHARE = 0.08         # each hinge smoothed over this share of the reach (a knee over ~1.5 mm)
 assert S1 > KNEE_WIDTH_SHARE / 2          # the hook's knots 1-3 carry no force at rest
 K_REF_N_PER_M = 1e4          # a seat main spring's rate: the penalty's unit (a rate change of K_REF costs 1)
@@ -49,14 +52,16 @@ COEFFICIENTS = tuple(p.name for p in PARAMETERS[1:])
 
 
 @nb.njit(inline="always")
-def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, ref, p0, p1, p2, p3, n0, n1, n2, n3):
+def hook(x, v, y, inv_m, k_s1, k_s3, k_b, c_s, g_1, g_2, f_0, fscale, ref, p0, p1, p2, p3, p4, n0, n1, n2, n3, n4):
     w = KNEE_WIDTH_SHARE * ref
     h = 0.5 / w                      # ref >= its lower bound > 0
-    k1, k2, k3 = S1 * ref, S2 * ref, S3 * ref
-    # knots 1-3 sit beyond half the rounding width (SHARES[1] > KNEE_WIDTH_SHARE / 2), where the ramp is
+    k1, k2, k3, k4 = S1 * ref, S2 * ref, S3 * ref, S4 * ref
+    # knots 1-4 sit beyond half the rounding width (SHARES[1] > KNEE_WIDTH_SHARE / 2), where the ramp is
     # exactly 0 at rest: only knot 0's needs its value at rest taken off (half the ramps: compiles faster)
     f = (p0 * hinge(x, 0.0, w, h) + p1 * ramp(x - k1, w, h) + p2 * ramp(x - k2, w, h) + p3 * ramp(x - k3, w, h)
-         - n0 * hinge(-x, 0.0, w, h) - n1 * ramp(-x - k1, w, h) - n2 * ramp(-x - k2, w, h) - n3 * ramp(-x - k3, w, h))
+         + p4 * ramp(x - k4, w, h)
+         - n0 * hinge(-x, 0.0, w, h) - n1 * ramp(-x - k1, w, h) - n2 * ramp(-x - k2, w, h) - n3 * ramp(-x - k3, w, h)
+         - n4 * ramp(-x - k4, w, h))
     return (f,)
 
 
@@ -69,7 +74,7 @@ def fastest_rate(coef, eff, fscale):
 
 
 def penalty(eff_si) -> np.ndarray:
-    """(N, 9) effect values -> (N, 8) penalty rows: the rate changes over K_REF (a ridge: every change
+    """(N, 1 + 2 n) effect values -> (N, 2 n) penalty rows: the rate changes over K_REF (a ridge: every change
     of the spring's shape must be paid for by the data; a linear truth keeps all of them near 0)."""
     return np.atleast_2d(np.asarray(eff_si, dtype=float))[:, 1:] / K_REF_N_PER_M
 
