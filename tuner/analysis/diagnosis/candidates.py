@@ -65,7 +65,14 @@ def refit_candidate(base, effect, train, holdout, start, seed, opt: DiagnosisOpt
     without one member, from the values its members had in the larger set's fit, needs no scan."""
     single_blas_thread()
     t0 = time.perf_counter()
-    problem = EffectProblem(base, effect, tuple(train), opt.skip_s)
+    # a set holding a form-free shape keeps its knots at the train records' reach (``start`` then holds no
+    # coordinate for them: ``EffectProblem.fixed_effect``)
+    from ...effects import NONE
+    from ...effects.shapes.freedom import set_references
+    plain = EffectProblem(base, NONE, tuple(train), opt.skip_s)
+    start_si = plain.as_dicts(np.asarray(start, dtype=float)[:len(plain.lower)])[0]
+    fixed = set_references(effect, base, tuple(train), start_si, opt.skip_s)
+    problem = EffectProblem(base, effect, tuple(train), opt.skip_s, fixed_effect=fixed)
     best = simplest_form(problem, fit(problem, seed=seed, starts=[np.asarray(start, dtype=float)], tol=opt.fit_tol),
                          opt.fit_tol)
     sims = problem.with_records(tuple(holdout)).simulate(best.x[None, :])
