@@ -15,8 +15,9 @@ to the stronger strength (the smoother shape).
 Cost: per fold the strengths are polished from the strongest down, each warm-started from the
 previous one's point (a weaker penalty moves the point a little), with few iterations; then one
 polish on all records at the chosen strength, warm-started from the baseline's fit. With
-``STRENGTHS`` (4) that is 9 polishes, 8 of them on half the records' length; measured 0.7-3 s per
-shape candidate on two 20 s records at the diagnosis's fit_tol (a library candidate: 0.6-1.3 s).
+``STRENGTHS`` (4) that is 9 polishes, 8 of them on half the records' length; measured 0.5-3.3 s per
+shape candidate on two 20 s records at the diagnosis's fit_tol (a library candidate: 0.4-1.7 s; a
+shared machine, 2 cores under a load of 3-6).
 Which strengths: the penalty row of a rate change a is a / K_REF (a seat's spring rate, or C_REF),
 the data term J is a share of the seat acceleration's variance (a baseline misfit of a few % to tens
 of %). At 1e-3 a rate change of one K_REF costs as much as 0.1 % of misfit; at 1e-6 a bump stop of
