@@ -38,7 +38,7 @@ NAME = "main_spring_shape"
 SHARES = (0.0, 0.3, 0.5, 0.7, 0.9)
 _, S1, S2, S3, S4 = SHARES          # numba reads module globals as constants
 KNEE_WIDTH_SHARE = 0.08         # each hinge smoothed over this share of the reach (a knee over ~1.5 mm)
-assert S1 > KNEE_WIDTH_SHARE / 2          # the hook's knots 1-3 carry no force at rest
+assert S1 > KNEE_WIDTH_SHARE / 2          # the hook's knots 1-4 carry no force at rest
 K_REF_N_PER_M = 1e4          # a seat main spring's rate: the penalty's unit (a rate change of K_REF costs 1)
 REFERENCE = "travel_reference_m"
 _SIDES = (("rebound", "p"), ("compression", "n"))
