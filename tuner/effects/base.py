@@ -50,6 +50,24 @@ def stribeck_decay(v, v_stribeck):
     r = v / v_stribeck
     return np.exp(-r * r)
 
+@nb.njit(inline="always")
+def rounded_ramp(d, width, half_inv_width):
+    """max(d, 0) with its corner rounded over ``width`` (a parabola across |d| < width / 2, so the slope
+    runs linearly from 0 to 1 there); ``half_inv_width`` = 0.5 / width. min/max and products only."""
+    c = min(max(d + 0.5 * width, 0.0), width)
+    return c * c * half_inv_width + max(d - 0.5 * width, 0.0)
+
+
+@nb.njit(inline="always")
+def smooth_hinge(u, knot, width, half_inv_width):
+    """``rounded_ramp(u - knot)`` less its value at u = 0: the basis of the form-free shapes
+    (``tuner.effects.shapes.knots``), here so that the kernel cache's hash of this module covers it.
+    Why rounded by a parabola, not (d + sqrt(d^2 + w^2)) / 2: eight of those per right-hand side made a
+    shape's kernel 2.3x dearer than with this form (1.49 against 0.66 ms per row and 20 s record,
+    measured; end_stop 0.57 ms), and a rate continuous across the knee is all RK4 needs."""
+    return rounded_ramp(u - knot, width, half_inv_width) - rounded_ramp(-knot, width, half_inv_width)
+
+
 STAGES = ("none", "deflection", "chain_rate", "force", "pan", "base")
 STRUCTURAL = ("pan", "base")          # at most one effect each in a combination
 
@@ -134,6 +152,12 @@ class Effect(HasParameters):
     reading: Callable | None = None
     place: str = ""                 # where in the chain it acts (``tuner.effects.shapes.reading.PLACES``)
     read_shape: Callable | None = None   # read_shape(values, baseline, context) -> ShapeReading (shapes/)
+    # form-free shapes (``tuner.effects.shapes``): ``penalty(eff_si) -> (N, P)`` roughness rows the fit adds
+    # to its residual, times sqrt(EffectProblem.penalty_strength); ``references(records, simulated_travel)
+    # -> {parameter: SI}`` the data references the shape's knots sit at, held fixed during a fit
+    # (EffectProblem.fixed_effect)
+    penalty: Callable | None = None
+    references: Callable | None = None
 
     def __post_init__(self):
         from .shapes.reading import PLACES
