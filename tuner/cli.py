@@ -124,6 +124,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--propose-test", type=Path, default=None, metavar="DIR",
                    help="write the rig input that best separates the top candidates (proposed_test.csv, .json)")
     p.add_argument("--out", type=Path, default=None, help="folder for the plots")
+    p.add_argument("--candidates", choices=("library", "shapes", "both"), default="library",
+                   help="physical candidates when --effects names none: the library's parametric effects, the "
+                        "form-free shapes one per place (read by their fitted shape), or both (default: library)")
     p.add_argument("--swapped-split", action=argparse.BooleanOptionalAction, default=True,
                    help="re-check each rung with train and holdout in each other's roles (default; about an eighth "
                         "more time); --no-swapped-split: the holdout bootstrap alone")
@@ -713,7 +716,7 @@ def _diagnose_run(args, model, plots, proposal):
         backend = _backend(args)
     rep = run_diagnosis(train, holdout, model=model, seed=args.seed, jobs=args.jobs, effects=args.effects,
                         backend=backend, progress=lambda msg: sys.stderr.write(f"  {msg}\n"),
-                        options=DiagnosisOptions(swapped_split=int(args.swapped_split)))
+                        options=DiagnosisOptions(swapped_split=int(args.swapped_split), candidates=args.candidates))
     print(rep.summary)      # before writing: a failing disk cannot lose the answer
     atomic_write_text(args.json, json.dumps({**json.loads(rep.to_json()), "records": {
         "train": read_as_list(train), "holdout": read_as_list(holdout)}}, indent=2, allow_nan=True))

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
-from ..constraints import Increasing, Interval, OddInteger, Relation, check_fields, option
+from ..constraints import Increasing, Interval, OddInteger, OneOf, Relation, check_fields, option
 
 GAP_METRIC = "time_residual"
 DEFAULT_SEED = 2026
@@ -26,6 +26,11 @@ _DB_BELOW_ZERO = Interval(None, 0.0, "right")
 class DiagnosisOptions:
     """Thresholds of ``run_diagnosis`` (defaults: the values the blind benchmark was developed with)."""
 
+    # the candidates
+    candidates: str = option("library", OneOf(("library", "shapes", "both")), "-",
+                             "the physical candidates tried when none are named: the library's parametric effects, "
+                             "the form-free shapes one per place (tuner.effects.shapes; the frame keeps frame_mode), "
+                             "or both; the measurement faults always")
     # the gap and the fits
     skip_s: float = option(1.0, Interval(0.0, None, "left"), "s",
                            "start-up from rest, dropped from every gap and statistic")

@@ -7,7 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ...effects import EFFECT_NAMES, NONE, candidates_for, get_baseline
+from ...effects import EFFECT_NAMES, FORM_FREE, NONE, candidates_for, get_baseline
 from ...effects.faults import FAULT_NAMES, FAULTS
 from ...effects.sets import EffectSet, added_member
 from ...effects.baselines import BASELINE_NAMES, Baseline
@@ -53,28 +53,39 @@ def check_records(train, holdout, opt: DiagnosisOptions):
     return train, holdout, fs
 
 
-def _candidates(base, effects):
+# the places' parametric effects the form-free shapes stand for; the frame has no shape of its own
+SHAPES_AND_FRAME = FORM_FREE + ("frame_mode",)
+DEFAULT_PHYSICAL = {"library": EFFECT_NAMES, "shapes": SHAPES_AND_FRAME,
+                    "both": EFFECT_NAMES + FORM_FREE}
+
+
+def _candidates(base, effects, which: str = "library"):
     """(effects and faults to try, {name: why not} for the library's others). Faults are one-member
-    ``EffectSet``s, so they fit and simulate like any set."""
+    ``EffectSet``s, so they fit and simulate like any set. ``which``: ``DiagnosisOptions.candidates``,
+    the physical candidates when ``effects`` names none."""
     names = None if effects is None else ((effects,) if isinstance(effects, str) else tuple(effects))
     faults = [FAULTS[n] for n in (FAULT_NAMES if names is None else [n for n in names if n in FAULTS])]
-    physical = None if names is None else tuple(n for n in names if n not in FAULTS)
+    physical = DEFAULT_PHYSICAL[which] if names is None else tuple(n for n in names if n not in FAULTS)
     try:
         cands, skipped = candidates_for(base, physical)
     except ValueError as exc:
         raise TunerInputError(f"{exc}, or a measurement fault: {', '.join(FAULT_NAMES)}", where="effects",
                               fix="name effects of the library") from None
-    if effects is not None:                 # say what the library has that was not tried, and why
+    if effects is not None or which != "both":     # say what the library has that was not tried, and why
         _, not_applicable = candidates_for(base)
-        for name in EFFECT_NAMES + FAULT_NAMES:
+        others = ("a form-free shape: tried with candidates 'shapes' or 'both' (tuner diagnose --candidates)"
+                  if which == "library" else "a parametric library effect: tried with candidates 'library' or 'both' "
+                  "(tuner diagnose --candidates)")
+        for name in EFFECT_NAMES + FORM_FREE + FAULT_NAMES:
             if name not in skipped and name not in {e.name for e in cands} | {f.name for f in faults}:
-                skipped[name] = not_applicable.get(name, "not requested")
+                skipped[name] = not_applicable.get(name, "not requested" if effects is not None else others)
     return cands + [EffectSet((f,)) for f in faults], skipped
 
 
 def _seed_key(candidate) -> int:
-    """A candidate's place in the library (effects, then faults): its scan's seed, whatever is tried."""
-    return (EFFECT_NAMES + FAULT_NAMES).index(added_member(candidate).name)
+    """A candidate's place in the library (effects, faults, then the shapes): its scan's seed, whatever
+    is tried (the shapes come last so that the library's candidates keep the seeds they had)."""
+    return (EFFECT_NAMES + FAULT_NAMES + FORM_FREE).index(added_member(candidate).name)
 
 
 def run_diagnosis(train, holdout, *, model: str = "seat", seed: int = DEFAULT_SEED, jobs: int = 1,
@@ -109,7 +120,7 @@ def _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend
         model = base.name
     except ValueError as exc:
         raise TunerInputError(str(exc), where="--model", fix=f"use --model {' or '.join(BASELINE_NAMES)}") from None
-    cands, skipped = _candidates(base, effects)
+    cands, skipped = _candidates(base, effects, opt.candidates)
     train, holdout, fs = check_records(train, holdout, opt)
     k = int(round(opt.skip_s * fs))
     # ``backend`` (e.g. parallel.DaskBackend): the candidate fits are its units of work.
@@ -269,8 +280,10 @@ def point_without(raw, name):
     member's parameters): the set below it, or any member taken out, at the fit's other values."""
     effect, keep = set_without(raw["effect"], name)
     x = raw["fit"].x
-    nb = len(x) - raw["effect"].n_params
-    return effect, np.concatenate([x[:nb], x[nb:][keep]])
+    fixed = raw["problem"].fixed_effect          # a shape's data reach: a parameter, not a coordinate
+    free = np.array([p.name not in fixed for p in raw["effect"].parameters], dtype=bool)
+    nb = len(x) - int(free.sum())
+    return effect, np.concatenate([x[:nb], x[nb:][keep[free]]])
 
 
 def gap_without(raw, name, holdout, k) -> float:
@@ -279,7 +292,8 @@ def gap_without(raw, name, holdout, k) -> float:
     ladder's own-gain check and backward pass)."""
     effect, x = point_without(raw, name)
     p = raw["problem"]
-    problem = EffectProblem(p.baseline, effect, tuple(holdout), p.skip_s, dict(p.fixed_baseline))
+    problem = EffectProblem(p.baseline, effect, tuple(holdout), p.skip_s, dict(p.fixed_baseline),
+                            fixed_effect={n: v for n, v in p.fixed_effect.items() if n in effect.names})
     sims = [s["seat_acc"][0] for s in problem.simulate(x[None, :])]
     if not all(np.all(np.isfinite(a)) for a in sims):
         return math.inf     # the rest cannot even be simulated there: the member is needed (as score_candidate)
