@@ -178,6 +178,7 @@ TARGET_OTHER_FORMS = 7 / 8
 TARGET_PROPOSALS = 0.80
 TARGET_TIMING_S = 60.0
 NONE_GAP_RATIO = 3.0
+CANDIDATES = ["library"]        # --candidates: set once in main, read by every case (and the timing child)
 
 
 def plan(quick: bool) -> list:
@@ -291,7 +292,8 @@ def run_case(spec) -> dict:
     case = make(spec)
     t_make = time.perf_counter() - t0
     t1 = time.perf_counter()
-    rep = dg.run_diagnosis(list(case.train), list(case.holdout), model=case.baseline, seed=DIAGNOSIS_SEED, jobs=JOBS)
+    rep = dg.run_diagnosis(list(case.train), list(case.holdout), model=case.baseline, seed=DIAGNOSIS_SEED, jobs=JOBS,
+                           options=dg.DiagnosisOptions(candidates=CANDIDATES[0]))
     t_diag = time.perf_counter() - t1
     v = rep.verdict
     acceptable = {k: sorted(x) for k, x in case.acceptable.items()}
@@ -321,7 +323,7 @@ def run_timing() -> dict:
     import tempfile
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, TUNER_KERNEL_CACHE=cache)
-        out = subprocess.run([sys.executable, __file__, "--timing-only"], env=env, capture_output=True, text=True,
+        out = subprocess.run([sys.executable, __file__, "--timing-only", "--candidates", CANDIDATES[0]], env=env, capture_output=True, text=True,
                              check=True, cwd=str(common.ROOT / "benchmarks")).stdout
     cold, warm = json.loads(out.strip().splitlines()[-1])
     return dict(warm, cold_total_s=cold["total_s"], cold_stages_s=cold["stages_s"])
@@ -333,6 +335,7 @@ def _timed_diagnosis() -> dict:
     stamps = []
     t0 = time.perf_counter()
     rep = dg.run_diagnosis(list(case.train), list(case.holdout), model="seat", seed=DIAGNOSIS_SEED, jobs=JOBS,
+                           options=dg.DiagnosisOptions(candidates=CANDIDATES[0]),
                            progress=lambda m: stamps.append((time.perf_counter() - t0, m)))
     total = time.perf_counter() - t0
     stages, last, label = {}, 0.0, "start"
@@ -379,9 +382,13 @@ def main(argv=None) -> int:
     ap = common.parser(__doc__)
     ap.add_argument("--quick", action="store_true", help="three cases per group (a smoke run; targets not met by design)")
     ap.add_argument("--timing-only", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--candidates", choices=("library", "shapes", "both"), default="library",
+                    help="the diagnosis's physical candidates (DiagnosisOptions.candidates); another than the "
+                         "default writes diagnosis_independent_<candidates>.*")
     ap.add_argument("--render-only", type=Path, default=None, metavar="JSON",
                     help="score and render an earlier run's JSON again (no diagnosis is run)")
     args = common.parse(ap, argv)
+    CANDIDATES[0] = args.candidates
     if args.timing_only:               # the child of run_timing: cold, then warm, as one JSON line
         print(json.dumps([_timed_diagnosis(), _timed_diagnosis()]))
         return 0
@@ -400,7 +407,7 @@ def main(argv=None) -> int:
     wall = time.perf_counter() - t0
     machine = common.finish_machine(machine)
     payload = {"history": _history(), "machine": machine, "wall_s": wall, "cases": results, "timing": timing,
-               "diagnosis_seed": DIAGNOSIS_SEED, "jobs": JOBS, "quick": args.quick}
+               "diagnosis_seed": DIAGNOSIS_SEED, "jobs": JOBS, "quick": args.quick, "candidates": args.candidates}
     return publish(payload, args.out)
 
 
@@ -419,9 +426,11 @@ def publish(payload: dict, out) -> int:
                                     [dict(e, ambiguous_with=e.get("ambiguous_with") or []) for e in r["ladder"]]))
     payload["history"] = _history()
     payload["checks"] = checks(payload["cases"], payload["timing"])
-    common.write_text(out / "diagnosis_independent.json", json.dumps(payload, indent=2, default=float))
-    common.write_text(out / "diagnosis_independent.md", render(payload))
-    figure(payload, out / "diagnosis_independent.png")
+    stem = "diagnosis_independent" + ("" if payload.get("candidates", "library") == "library" else
+                                      f"_{payload['candidates']}")
+    common.write_text(out / f"{stem}.json", json.dumps(payload, indent=2, default=float))
+    common.write_text(out / f"{stem}.md", render(payload))
+    figure(payload, out / f"{stem}.png")
     common.print_checks(payload["checks"])
     return 0 if all(c["pass"] for c in payload["checks"]) else 1
 

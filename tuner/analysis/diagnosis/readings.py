@@ -63,3 +63,42 @@ def add_readings(verdict: dict, ladder, base, context: dict) -> None:
 def shape_sentences(verdict: dict) -> str:
     """The readings of the named set as one sentence part: "the main spring hardens ...; the pivots ..."."""
     return "; ".join(e["reading"]["sentence"] for e in verdict.get("effects", []) if e.get("reading"))
+
+
+# The library effect nearest to a reading, by place and shape class (the baseline's name where the two
+# baselines' libraries differ): what ``effect`` says for a form-free shape, so that readers of the
+# report that know the library's names keep working. The reading (place, shape) is the finding.
+NEAREST = {("main_spring", "knee"): "end_stop", ("main_spring", "hardening"): "cubic_stiffness",
+           ("main_spring", "softening"): "cubic_stiffness", ("main_spring", "asymmetric"): "asymmetric_stiffness",
+           ("main_spring", "dead_zone"): "free_play",
+           ("damper", "softening"): {"seat": "digressive_damping", "": "asymmetric_damping"},
+           ("damper", "asymmetric"): "asymmetric_damping", ("damper", "hardening"): "asymmetric_damping",
+           ("damper", "stick_slip"): {"seat": "stiction", "": "coulomb_friction"},
+           ("pivots", "stick_slip"): {"seat": "stiction", "": "coulomb_friction"},
+           ("pivots", "hysteretic"): "hysteresis",
+           ("damper_mount", "frequency_dependent"): "bushing_compliance", ("damper_mount", "hardening"): "bushing_compliance",
+           ("damper_mount", "dead_zone"): "free_play",
+           ("cushion", "frequency_dependent"): "payload_compliance", ("cushion", "hardening"): "payload_compliance",
+           ("frame", "frequency_dependent"): "frame_mode"}
+
+
+def nearest_library_effect(place, shape, baseline_name: str):
+    """The library effect nearest to a (place, shape) reading, None when there is none (a linear reading)."""
+    name = NEAREST.get((place, shape))
+    if isinstance(name, dict):
+        name = name.get(baseline_name, name[""])
+    return name
+
+
+def name_shapes_by_library(verdict: dict, baseline_name: str) -> None:
+    """For entries fitted by a form-free shape (``tuner.effects.FORM_FREE``): ``candidate`` keeps the
+    shape's name, ``effect`` becomes the nearest library effect of its reading; the verdict's
+    ``effect`` follows its first entry. Called last, once nothing else looks candidates up by name."""
+    from ...effects import FORM_FREE
+    for entry in verdict.get("effects", []):
+        if entry["effect"] in FORM_FREE:
+            entry["candidate"] = entry["effect"]
+            entry["effect"] = nearest_library_effect(entry.get("place"), entry.get("shape"), baseline_name) or entry["effect"]
+    if verdict.get("effects") and verdict.get("effect") in FORM_FREE:
+        verdict["candidate"] = verdict["effect"]
+        verdict["effect"] = verdict["effects"][0]["effect"]

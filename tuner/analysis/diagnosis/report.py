@@ -89,7 +89,13 @@ class DiagnosisReport:
             swapped = v.get("confidence_swapped")
             confidence = (f" (confidence {v['confidence']:.2f}"
                           + (f"; {swapped:.2f} with train and holdout swapped" if swapped is not None else "") + ")")
-        lines = [f"Diagnosis of the {self.model} model: verdict {head!r}{confidence}.",
+        places = "; ".join(f"{e['place'].replace('_', ' ')}: {e['shape'].replace('_', ' ')}"
+                           for e in v.get("effects", ()) if e.get("place") and e.get("shape"))
+        if places and v["effect"] not in ("none", "unexplained"):
+            head_text = f"verdict {head!r}, read by shape: {places}"
+        else:
+            head_text = f"verdict {head!r}"
+        lines = [f"Diagnosis of the {self.model} model: {head_text}{confidence}.",
                  v["summary"],
                  f"Where: {self.where['summary']}",
                  f"Baseline holdout gap {b['holdout_gap']:.3g} ({self.gap_metric}), noise floor {b['noise_floor']:.3g}."]

@@ -26,7 +26,7 @@ from .noise import noise_floors
 from .options import DEFAULT_OPTIONS, DEFAULT_SEED, GAP_METRIC, DiagnosisOptions
 from .report import DiagnosisReport
 from .signals import band_table, gap, wrms
-from .readings import add_readings, reading_context, shape_sentences
+from .readings import add_readings, name_shapes_by_library, reading_context, shape_sentences
 from .verdict import decide
 from .where import locate
 
@@ -251,6 +251,7 @@ def _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend
     best = next((r.result for r in ladder.rungs if r.result.effect == best_name), None) or (order[0] if order else None)
     raw_of = {r["effect"].name: r for r in raws} | {r.result.effect: r.raw for r in ladder.rungs}
     per_record = _per_record(holdout, record_gaps, floors, meas_wrms, base_wrms, best)
+    name_shapes_by_library(verdict, model)
 
     b_dict = baseline_fit.baseline
     baseline = {"params": {n: {"value": b_dict[n], "unit": base.units[n]} for n in base.names},
