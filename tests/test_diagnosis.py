@@ -82,6 +82,23 @@ def test_the_verdict_is_read_by_place_and_shape(end_stop_report):
     json.dumps(rep.to_dict())
 
 
+def test_form_free_shapes_name_the_stop_by_its_place_and_shape():
+    # the form-free candidates alone (the frame keeps frame_mode): the stop is found by the main spring's
+    # hinged shape, read as a knee near the true clearance; effect names the nearest library effect
+    case = make_case("end_stop", 0.6, seed=42, **SHORT)
+    rep = run_diagnosis(case.train, case.holdout, seed=7, options=DiagnosisOptions(candidates="shapes"),
+                        effects=None)
+    v = rep.verdict
+    assert (v["place"], v["shape"], v["effect"], v["candidate"]) == ("main_spring", "knee", "end_stop",
+                                                                      "main_spring_shape")
+    assert abs(v["effects"][0]["reading"]["numbers"]["knee_positive"] - case.truth_effect["gap_m"]) < 0.004
+    assert v["excess_shrink_pct"] > 80.0
+    tried = {c.effect for c in rep.candidates}
+    assert "main_spring_shape" in tried and "end_stop" not in tried
+    assert "form-free" in rep.skipped.get("end_stop", "") or "library" in rep.skipped.get("end_stop", "")
+    assert "read by shape: main spring: knee" in rep.summary
+
+
 def test_report_json_has_the_issue_fields_and_plots(end_stop_report, tmp_path):
     _, rep = end_stop_report
     d = json.loads(rep.to_json())
