@@ -24,7 +24,9 @@ import math
 import numpy as np
 
 from ...models import seat as seat_model
-from .reading import Curve, ShapeReading, classify_curve, curve_grid, mm
+from .damper import blow_offs, damper_sentence
+from .main_spring import sentence
+from .reading import Curve, ShapeReading, classify_curve, curve_grid, mm, relative_to
 
 DEFAULT_TRAVEL_M = 0.02
 DEFAULT_VELOCITY_M_S = 0.3
@@ -97,7 +99,7 @@ def _spring(effect, values, baseline, context) -> ShapeReading:
     base = seat_spring_force(baseline, x)
     total = base + _hook_force(effect, values, baseline, x, np.zeros_like(x))
     shape, numbers = classify_curve(x, total, baseline=base, rest_rate=rest_rate(baseline))
-    return ShapeReading("main_spring", shape, spring_sentence(shape, numbers, top),
+    return ShapeReading("main_spring", shape, sentence("main spring", shape, numbers, (top, top), mm, "travel"),
                         (Curve("deflection", "m", tuple(x), tuple(total), tuple(base)),), numbers)
 
 
@@ -105,26 +107,6 @@ def rest_rate(baseline: dict) -> float:
     """The spring rate [N/m] that holds the seat's mass at 0.5 Hz: below it a spring "carries next to
     no force" (a dead zone); 0 (no such test) when the baseline has no mass."""
     return float(baseline.get("m", 0.0)) * (2 * math.pi * REST_HZ) ** 2
-
-
-def spring_sentence(shape: str, n: dict, top: float) -> str:
-    """The main spring's reading in words, from ``classify_curve``'s numbers."""
-    end = f"rate x{max(n['ratio_positive'], n['ratio_negative']):.2g} of the middle's at {mm(top)}"
-    if shape == "linear":
-        return f"the main spring stays linear over +-{mm(top)} (rate {n['rate_middle'] / 1e3:.3g} kN/m)"
-    if shape in ("hardening", "knee"):
-        how = "beyond" if shape == "knee" else "from about"
-        return (f"the main spring hardens symmetrically {how} +-{mm(min(n['knee_positive'], n['knee_negative']))} "
-                f"({end})")
-    if shape == "softening":
-        return f"the main spring softens towards +-{mm(top)} ({end})"
-    if shape == "dead_zone":
-        return (f"the main spring carries next to no force within +-{mm(min(n['knee_positive'], n['knee_negative']))} "
-                f"(a dead zone; rate {n['rate_middle'] / 1e3:.2g} kN/m there)")
-    side = "rebound (extension)" if n["ratio_positive"] > n["ratio_negative"] else "compression"
-    knee = n["knee_positive"] if side.startswith("rebound") else n["knee_negative"]
-    return (f"the main spring is asymmetric: stiffer in {side}, from about {mm(knee)} "
-            f"(rate x{n['ratio_positive']:.2g} in rebound, x{n['ratio_negative']:.2g} in compression at {mm(top)})")
 
 
 def _damper(effect, values, baseline, context) -> ShapeReading:
@@ -137,28 +119,9 @@ def _damper(effect, values, baseline, context) -> ShapeReading:
     else:
         total = base + _hook_force(effect, values, baseline, np.zeros_like(v), v)
     shape, numbers = classify_curve(v, total, against="velocity", baseline=base)
-    return ShapeReading("damper", shape, damper_sentence(shape, numbers, top),
+    numbers |= blow_offs(v, relative_to(v, total, base), (top, top))
+    return ShapeReading("damper", shape, damper_sentence(shape, numbers, (top, top)),
                         (Curve("velocity", "m/s", tuple(v), tuple(total), tuple(base)),), numbers)
-
-
-def damper_sentence(shape: str, n: dict, top: float) -> str:
-    """The damper's reading in words, from ``classify_curve``'s numbers (positive velocity: rebound)."""
-    if shape == "linear":
-        return f"the damper stays linear up to {top:.2g} m/s ({n['rate_middle']:.3g} N s/m)"
-    if shape == "stick_slip":
-        return f"the damper carries a friction step of {n['force_at_rest_step']:.2g} N at rest"
-    if shape == "softening":
-        return (f"the damper blows off in both directions above about "
-                f"{min(n['knee_positive'], n['knee_negative']):.2g} m/s")
-    if shape in ("hardening", "knee"):
-        return f"the damper is progressive in both directions (slope x{max(n['ratio_positive'], n['ratio_negative']):.2g} at {top:.2g} m/s)"
-    rebound, compression = n["ratio_positive"], n["ratio_negative"]
-    side = "compression" if compression < rebound else "rebound"
-    knee = n["knee_negative"] if side == "compression" else n["knee_positive"]
-    if min(rebound, compression) < 1.0 / 1.5 and max(rebound, compression) < 1.5 and knee > 0.05 * top:
-        return f"{side} blows off above about {knee:.2g} m/s (slope x{min(rebound, compression):.2g} at {top:.2g} m/s)"
-    return (f"the damper is asymmetric: {n['rate_positive']:.3g} N s/m in rebound, {n['rate_negative']:.3g} N s/m in "
-            f"compression at {top:.2g} m/s")
 
 
 def _pivots_friction(effect, values, baseline, context) -> ShapeReading:
