@@ -29,7 +29,9 @@ from .phrases import ladder_sentence, none_sentence, unexplained_sentence
 
 def ladder_entries(climb, base_gap, floor_gap, swap_floor=None) -> list:
     """One dict per rung: effect, shrink_pct (of the gap the rung started from), cumulative_shrink_pct
-    and excess_shrink_pct (against the baseline), gap_before, gap_after [-], share_of_left_pct,
+    and excess_shrink_pct (against the baseline), gap_before, gap_after [-], share_of_left_pct (of what
+    was left above the final noise floor: the climb's own floor moved as rungs came in, and a share
+    of over 100 % read as nonsense),
     parameters of the added effect at that rung's fit, its place, ambiguous_with (tied candidates at
     that place), ambiguous_places (the other places with a tied candidate: place, its best tied
     effect and gap [-]), confidence, improvement interval, and ``swapped_split`` (train and holdout in each other's roles: the rung's gain on the
@@ -46,7 +48,8 @@ def ladder_entries(climb, base_gap, floor_gap, swap_floor=None) -> list:
                     "shrink_pct": 100.0 * (1.0 - r.gap_after / r.gap_before),
                     "cumulative_shrink_pct": 100.0 * (1.0 - r.gap_after / base_gap),
                     "excess_shrink_pct": 100.0 * (base_gap - r.gap_after) / excess if excess > 0 else 0.0,
-                    "share_of_left_pct": r.share_of_left_pct, "parameters": params,
+                    "share_of_left_pct": (100.0 * (r.gap_before - r.gap_after) / (r.gap_before - floor_gap)
+                                          if r.gap_before > floor_gap else r.share_of_left_pct), "parameters": params,
                     "place": r.place, "ambiguous_with": list(r.ambiguous_with),
                     "ambiguous_places": _places(r.ambiguous_places), "confidence": r.confidence,
                     "improvement_interval": list(r.improvement_interval),
