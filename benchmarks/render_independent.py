@@ -35,6 +35,13 @@ def _mark(r) -> str:
         "truth among ambiguous" if r["ambiguous"] and r["truth_among_ambiguous"] else "**wrong**")
 
 
+def _shape_mark(r) -> str:
+    if "shape_right" not in r:
+        return "—"
+    return "right" if r["shape_right"] else "place" if r["place_right"] else (
+        "among ambiguous" if r["shape_truth_among_ambiguous"] else "**wrong**")
+
+
 def confusion(res) -> tuple[dict, Counter]:
     """The confusion of effect sets, per truth element: {expected library name: Counter(what the
     verdict named for it)}, and a Counter of the names the verdict gave that no truth element allows.
@@ -107,7 +114,13 @@ def render(p: dict) -> str:
              "Scores: **exact**: the named set equals the expected library names; **acceptable**: each truth "
              "element is covered by one name from its acceptable set (physically neighbouring library effects, "
              "listed per case in the JSON) and nothing else is named; **truth among ambiguous**: the names plus "
-             "every `ambiguous_with` cover the truth. What would make it fail: see the targets.", "",
+             "every `ambiguous_with` cover the truth. **By place and shape** (issue 31): right when every truth "
+             "element is read at its place with one of its shape classes (`benchmarks/truths`: each form's `place` "
+             "and `shapes`) and no named entry is at a place or of a shape the truth does not hold; among ambiguous "
+             "when the named places and their ambiguities' cover the truth's. What would make it fail: see the "
+             "targets."
+             + (f" Candidates: `{p['candidates']}` (`DiagnosisOptions.candidates`)." if p.get("candidates") else ""),
+             "",
              "## Targets", "", *common.check_lines(p["checks"]), "",
              "## Rates", ""]
     for key, title in GROUPS:
@@ -118,7 +131,11 @@ def render(p: dict) -> str:
         lines.append(f"- {title}: {len(rs)} cases; exact {c['exact']}, acceptable {c['acceptable']}, truth among "
                      f"ambiguous {c['truth among ambiguous']}, wrong {c['**wrong**']}; ambiguity flagged in "
                      f"{sum(r['ambiguous'] for r in rs)}; `none` in {sum(r['verdict'] == 'none' for r in rs)}; "
-                     f"median diagnosis time {sorted(r['diagnosis_s'] for r in rs)[len(rs) // 2]:.0f} s.")
+                     f"median diagnosis time {sorted(r['diagnosis_s'] for r in rs)[len(rs) // 2]:.0f} s."
+                     + (f" By place and shape: right {sum(r['shape_right'] for r in rs)}, place right "
+                        f"{sum(r['place_right'] for r in rs)}, truth among ambiguous "
+                        f"{sum(r['shape_truth_among_ambiguous'] for r in rs)}." if all("shape_right" in r for r in rs)
+                        else ""))
     props = [r for r in res if r["proposal"] is not None]
     right = [r for r in props if _favours_allowed(r)]
     amb = [r for r in props if r["ambiguous"]]
@@ -127,14 +144,16 @@ def render(p: dict) -> str:
               f"ambiguous verdicts); {len(right)}/{len(props)} favour a model made only of names the truth allows "
               "(the other models were fitted to a truth the library could not write).", "",
               "## Cases", "",
-              "| group | case | expected | verdict (~ ambiguous with) | score | G_base / noise | excess removed [%] | "
-              "proposed test on the truth | time [s] |", "|---|---|---|---|---|---:|---:|---|---:|"]
+              "| group | case | expected | verdict (~ ambiguous with) | score | read by place / shape | by shape | "
+              "G_base / noise | excess removed [%] | proposed test on the truth | time [s] |",
+              "|---|---|---|---|---|---|---|---:|---:|---|---:|"]
     for r in res:
         pr = r["proposal"]
         ptxt = "—" if pr is None else (f"{pr['input']}: {'separates' if pr['separated'] else 'does not separate'}, "
                                        f"favours `{pr['favours']}`")
         lines.append(f"| {r['group']} | {r['case']} | {', '.join(f'`{e}`' for e in r['expected']) or '`none`'} | "
-                     f"{_names(r)} | {_mark(r)} | {r['gap_over_noise']:.1f} | {r['excess_shrink_pct']:.0f} | {ptxt} | "
+                     f"{_names(r)} | {_mark(r)} | {', '.join(f'{a}/{b}' for a, b in r.get('named_shapes', [])) or '—'} | "
+                     f"{_shape_mark(r)} | {r['gap_over_noise']:.1f} | {r['excess_shrink_pct']:.0f} | {ptxt} | "
                      f"{r['diagnosis_s']:.0f} |")
     lines += ["", *_confusion_lines(res)]
     lines += ["Why each ladder stopped, and the best single candidates (excess removed alone):", ""]
