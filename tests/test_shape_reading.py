@@ -110,3 +110,14 @@ def test_a_stop_reads_where_it_sits():
     assert "12 mm" in r.sentence or "11 mm" in r.sentence or "13 mm" in r.sentence
     curve = r.curves[0].to_dict()
     assert curve["against"] == "deflection" and len(curve["x"]) == len(curve["force"]) == len(curve["baseline"])
+
+
+def test_a_form_free_shape_holds_its_place_alone_in_a_set():
+    from tuner.effects import get_effect
+    from tuner.effects.faults import FAULTS
+    from tuner.effects.sets import compatible
+    spring, stop, cubic = get_effect("main_spring_shape"), get_effect("end_stop"), get_effect("cubic_stiffness")
+    assert not compatible((spring,), stop) and not compatible((stop,), spring)
+    assert compatible((stop,), cubic)                               # two library forms: as before
+    assert compatible((spring,), get_effect("damper_shape"))        # another place
+    assert compatible((spring,), FAULTS["gain_error"])

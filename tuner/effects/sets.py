@@ -63,14 +63,26 @@ def added_member(candidate):
 
 
 def compatible(members, extra) -> bool:
-    """Whether ``extra`` can join ``members`` in one set (no repeat, one effect per structural stage)."""
+    """Whether ``extra`` can join ``members`` in one set (no repeat, one effect per structural stage, and
+    no second member at a place a form-free shape holds or would hold: the shape is already any form
+    there, so a second member at its place only refits that place's shape, and the two read as one
+    curve neither entry says alone -- a development run named damper_shape + digressive_damping for
+    one blow-off)."""
     if extra.name in {m.name for m in members}:
+        return False
+    place = getattr(extra, "place", "")
+    if place and any(getattr(m, "place", "") == place and (_form_free(m) or _form_free(extra)) for m in members):
         return False
     try:
         EffectSet(tuple(members) + (extra,))
     except ValueError:
         return False
     return True
+
+
+def _form_free(member) -> bool:
+    """A form-free shape (``tuner.effects.shapes``) reads itself; the library's effects and faults do not."""
+    return getattr(member, "read_shape", None) is not None
 
 
 def simulate_candidate(candidate, full, eff, base_acc, fs_hz, outputs=("seat_acc",), threads=1, baseline=None,
