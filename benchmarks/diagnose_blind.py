@@ -20,8 +20,8 @@ seeds 41-49 and development used seeds 101-102 at strengths 0 and 0.5, so nothin
    the effect barely shows on train.
 4. bundled: 001's story on problems/data (40 s records): identify on highway, hold out gravel.
 
-Writes OUT/diagnosis.md, OUT/diagnosis.json and OUT/diagnosis_{psd,regimes,candidates}.png (the
-figures of part 4); OUT = --out, default results/.
+Writes OUT/diagnosis.md, OUT/diagnosis.json, OUT/diagnosis_{psd,regimes,candidates}.png (the
+figures of part 4) and OUT/diagnosis_restoring_force.png (the first library end stop); OUT = --out, default results/.
 
 Fails (a FAIL line) when a library effect case is named wrong, a null case does not give ``none``,
 the median shrink of the library effect cases is below 60 %, or the run takes 10 min or more.
@@ -84,6 +84,11 @@ def plan() -> list[dict]:
     return cases
 
 
+# the case whose restoring-force picture the README shows: the first library end stop on 001's seat
+FIGURE_CASE = ("library", "seat", "end_stop")
+FIGURE_REPORT = {}
+
+
 def run_case(spec: dict) -> dict:
     t0 = time.perf_counter()
     case = make_case(spec["effect"], spec["strength"], spec["seed"], baseline=spec["baseline"],
@@ -91,6 +96,8 @@ def run_case(spec: dict) -> dict:
     t_gen = time.perf_counter() - t0
     rep = dg.run_diagnosis(list(case.train), list(case.holdout), model=spec["baseline"], seed=DIAGNOSIS_SEED,
                            jobs=JOBS, effects=spec["tried"])
+    if (spec["group"], spec["baseline"], spec["effect"]) == FIGURE_CASE and not FIGURE_REPORT:
+        FIGURE_REPORT["report"] = rep
     cands = rep.candidates
     truth_c = next((c for c in cands if c.effect == spec["effect"]), None)
     wrong = [c for c in cands if c.effect != spec["effect"]]
@@ -248,7 +255,8 @@ def render(results: list, bundled: dict, wall_s: float, machine: str) -> str:
               "noise (an end stop placed inside the highway travel, a blow-off knee no highway stroke reaches) "
               "extrapolate badly to gravel: holdout scoring on other conditions is what rejects them.", "",
               "Figures (this part): `results/diagnosis_psd.png`, `results/diagnosis_regimes.png`, "
-              "`results/diagnosis_candidates.png`."]
+              "`results/diagnosis_candidates.png`; `results/diagnosis_restoring_force.png`: the restoring force at the "
+              "main spring of the first library end stop (seed 9001), measured and fitted."]
     return "\n".join(lines) + "\n"
 
 
@@ -265,6 +273,9 @@ def main() -> int:
     bundled, rep = run_bundled()
     print(f"bundled 001 story -> {rep.verdict['effect']}  {bundled['time_s']:.1f} s", flush=True)
     rep.plot(args.out)
+    if FIGURE_REPORT:               # the bundled story names nothing: the restoring force of a named stop
+        from tuner.analysis.diagnosis.plots import plot_restoring_force
+        plot_restoring_force(FIGURE_REPORT["report"], args.out / "diagnosis_restoring_force.png")
     wall = time.perf_counter() - t_all
     machine = common.machine_sentence(common.finish_machine(mach))
     common.write_text(args.out / "diagnosis.md", render(results, bundled, wall, machine))

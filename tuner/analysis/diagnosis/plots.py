@@ -125,6 +125,18 @@ def _restoring_force_figure(plt, report, data):
     return fig
 
 
+def plot_restoring_force(report, path):
+    """diagnosis_restoring_force.png alone (``_restoring_force_figure``) at ``path``; None when the verdict
+    names no place with a force curve or the records have no travel."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    if report._plot_data is None:
+        raise ValueError("this report carries no signals to plot (it was loaded from JSON); rerun the diagnosis")
+    fig = _restoring_force_figure(plt, report, report._plot_data)
+    return None if fig is None else _save(plt, fig, Path(path))
+
+
 def _wrap(text: str, width: int) -> str:
     import textwrap
     return "\n".join(textwrap.wrap(text, width))
