@@ -6,6 +6,7 @@
 * ``codegen``: the one kernel template, generated as source per model;
 * ``cache``: the one folder of generated kernels (``$TUNER_KERNEL_CACHE``), source hash in the name;
 * ``step``: the one step rule and the one stability check;
+* ``llvm_names``: lets LLVM read the long block names deep inlining gives a kernel;
 * ``response.Response``: the one response type (``r["seat_acc"]``, ``.unstable``, ``.to_frame()``);
 * ``run.simulate``: runs a model's kernel on a batch; ``registry.MODELS``: the declared models.
 
@@ -14,6 +15,7 @@ in ``model``) in one small module under ``tuner/models/``, declare ``MODEL = Mod
 ``tuner.models.seat``), add one line to ``registry.MODELS`` and wrap ``simulate(MODEL, ...)`` in a
 function that maps the model's parameters to kernel coefficients.
 """
+from . import llvm_names  # noqa: F401  (before any kernel is compiled: numba's long inlined block names)
 from .model import Model
 from .registry import MODELS, get_model
 from .response import Response
