@@ -70,11 +70,11 @@ RESTORING_DOTS = 4000           # samples drawn as dots (evenly thinned): the bi
 def _place_force(place: str, against: str, baseline: dict, x, v):
     """The baseline's own force [N] at ``place`` at the measured samples: the main spring at the travel,
     the damper's settled force or the pivots' friction at the rate."""
-    from ...effects.shapes.library import seat_spring_force, steady_damper_force
+    from ...effects.shapes.library import pivot_friction_force, seat_spring_force, steady_damper_force
     if against == "deflection":
         return seat_spring_force(baseline, x)
     if place == "pivots":
-        return float(baseline.get("F_0", 0.0)) * np.clip(v / 1e-3, -1.0, 1.0)
+        return pivot_friction_force(baseline, v)
     return steady_damper_force(baseline, v)
 
 

@@ -8,7 +8,7 @@ band, default 0.5 Hz to the smaller of 30 Hz and 0.4 fs), ``travel_range_m`` and
 ((low, high), low < 0 < high: each side's own reach; a seat that never reaches 20 mm in rebound says
 nothing of its rate there, and ``main_spring``/``damper`` read both sides only as far as the shorter
 goes). A reader given fewer keys falls back on
-``DEFAULT_TRAVEL_M`` and ``DEFAULT_VELOCITY_M_S`` (those of ``shapes.library`` on main: 20 mm,
+``DEFAULT_TRAVEL_M`` and ``DEFAULT_VELOCITY_M_S`` (every reader's, ``shapes.library``'s too: 20 mm,
 0.3 m/s) and, for the acceleration, on ``acceleration_scale``: what a sine of those ranges reaches.
 """
 from __future__ import annotations

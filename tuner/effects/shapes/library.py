@@ -24,15 +24,13 @@ import math
 import numpy as np
 
 from ...models import seat as seat_model
+from .context import ranges
 from .damper import blow_offs, damper_sentence
 from .main_spring import sentence
 from .reading import Curve, ShapeReading, classify_curve, curve_grid, mm, relative_to
 
-DEFAULT_TRAVEL_M = 0.02
-DEFAULT_VELOCITY_M_S = 0.3
 REST_HZ = 0.5           # a middle rate holding the mass below this frequency: a dead zone
-# the kernel's friction smoothing scale 1 / eps [s/m] (tuner.models.seat.FRICTION_WIDTH_M_S = 1 mm/s)
-_FSCALE = 1e3
+_FSCALE = 1.0 / seat_model.FRICTION_WIDTH_M_S       # the kernel's friction smoothing scale 1 / eps [s/m]
 
 
 def _seat_force(baseline: dict, x, v, y, friction: bool = True) -> np.ndarray:
@@ -74,10 +72,9 @@ def steady_damper_force(baseline: dict, v, chain_rate=None) -> np.ndarray:
     return _seat_force(baseline, np.zeros_like(v), v, y, friction=False)
 
 
-def _ranges(context: dict) -> tuple[float, float]:
-    context = context or {}
-    return (float(context.get("travel_max_m") or DEFAULT_TRAVEL_M),
-            float(context.get("velocity_max_m_s") or DEFAULT_VELOCITY_M_S))
+def pivot_friction_force(baseline: dict, v) -> np.ndarray:
+    """The baseline's own Coulomb force F_0 [N] at relative velocity v [m/s], smoothed as the kernel does."""
+    return float(baseline.get("F_0", 0.0)) * np.clip(np.asarray(v, dtype=float) * _FSCALE, -1.0, 1.0)
 
 
 def _hook_force(effect, values: dict, baseline: dict, x, v) -> np.ndarray:
@@ -88,13 +85,13 @@ def _hook_force(effect, values: dict, baseline: dict, x, v) -> np.ndarray:
     g_1 = b["K_b"] / b["C_1"] if b["C_1"] > 0 else 0.0
     g_2 = b["K_b"] / b["C_2"] if b["C_2"] > 0 else 0.0
     p = [float(values[q.name]) for q in effect.parameters]
+    xs, vs = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(v, dtype=float))
     return np.array([effect.hook(float(xi), float(vi), 0.0, inv_m, b["K_s1"], b["K_s3"], b["K_b"], b["C_s"], g_1, g_2,
-                                 b["F_0"], _FSCALE, *p)[0] for xi, vi in zip(np.broadcast_to(x, np.shape(v) if np.ndim(v) else np.shape(x)),
-                                                                           np.broadcast_to(v, np.shape(x) if np.ndim(x) else np.shape(v)))])
+                                 b["F_0"], _FSCALE, *p)[0] for xi, vi in zip(xs, vs)])
 
 
 def _spring(effect, values, baseline, context) -> ShapeReading:
-    top, _ = _ranges(context)
+    top, _ = ranges(context)
     x = curve_grid(top)
     base = seat_spring_force(baseline, x)
     total = base + _hook_force(effect, values, baseline, x, np.zeros_like(x))
@@ -110,7 +107,7 @@ def rest_rate(baseline: dict) -> float:
 
 
 def _damper(effect, values, baseline, context) -> ShapeReading:
-    _, top = _ranges(context)
+    _, top = ranges(context)
     v = curve_grid(top)
     base = steady_damper_force(baseline, v)
     if effect.stage == "chain_rate":            # digressive: the chain's settled force with the knee
@@ -125,10 +122,9 @@ def _damper(effect, values, baseline, context) -> ShapeReading:
 
 
 def _pivots_friction(effect, values, baseline, context) -> ShapeReading:
-    _, top = _ranges(context)
+    _, top = ranges(context)
     v = curve_grid(top)
-    f_0 = float(baseline.get("F_0", 0.0))
-    base = f_0 * np.clip(v * _FSCALE, -1.0, 1.0)
+    base = pivot_friction_force(baseline, v)
     total = base + _hook_force(effect, values, baseline, np.zeros_like(v), v)
     shape, numbers = classify_curve(v, total, against="velocity")
     sliding = float(np.interp(0.5 * top, v, total))
@@ -169,7 +165,7 @@ def _free_play(effect, values, baseline, context) -> ShapeReading:
 
 
 def _cushion(effect, values, baseline, context) -> ShapeReading:
-    top, _ = _ranges(context)
+    top, _ = ranges(context)
     phi, f_p, h = values["payload_fraction"], values["f_payload_hz"], values.get("hardening_per_m", 0.0)
     # the secant w^2 / (1 + h u) at a compression u of a tenth of the travel range, over its value at rest
     stiffer = 1.0 / max(1.0 - h * 0.1 * top, 0.25)
