@@ -27,7 +27,11 @@ fewer than 85 % of the singles are right or ambiguous with the truth among the n
 of the compound sets are right, or any case whose baseline gap is at least 3x the noise floor gets
 ``none``.
 
-    python benchmarks/diagnose_heldout.py [--freeze] [--again WHY] [--out DIR]
+With ``--candidates shapes|both`` the same protocol runs with the diagnosis's other candidate sets
+(``DiagnosisOptions.candidates``), once each, into ``results/diagnosis_heldout_<candidates>.*``; the
+default (the library's effects) writes ``results/diagnosis_heldout.*``.
+
+    python benchmarks/diagnose_heldout.py [--freeze] [--candidates library|shapes|both] [--again WHY] [--out DIR]
 """
 from __future__ import annotations
 
@@ -37,6 +41,7 @@ import time
 from pathlib import Path
 
 import common
+import diagnose_independent
 from diagnose_independent import DIAGNOSIS_SEED, JOBS, NONE_GAP_RATIO, run_case
 
 HELDOUT = common.ROOT / "benchmarks" / "truths" / "heldout"
@@ -117,7 +122,8 @@ def checks(results) -> list:
 
 
 def render(p: dict) -> str:
-    lines = ["# Diagnosis on held-out forms (issue 31)", "",
+    mode = p.get("candidates", "library")
+    lines = [f"# Diagnosis on held-out forms (issue 31), candidates `{mode}`", "",
              f"Code frozen at `{p['frozen_at']}`; forms written after it (`benchmarks/truths/heldout/forms.py`): "
              + ", ".join(f"`{n}`" for n in p["held_out_forms"]) + ". Run once; published as it came out.", "",
              "Scored by place and shape class: a case is right when every truth element is read at its place with "
@@ -142,11 +148,16 @@ def main(argv=None) -> int:
     ap = common.parser(__doc__)
     ap.add_argument("--freeze", action="store_true", help="record the current commit as the code freeze")
     ap.add_argument("--again", metavar="WHY", default=None, help="run again although results exist, saying why")
+    ap.add_argument("--candidates", choices=("library", "shapes", "both"), default="library",
+                    help="the diagnosis's physical candidates; another than the default writes "
+                         "diagnosis_heldout_<candidates>.*")
     args = common.parse(ap, argv)
     if args.freeze:
         return freeze()
     frozen = check_protocol()
-    out_json = Path(args.out) / "diagnosis_heldout.json"
+    diagnose_independent.CANDIDATES[0] = args.candidates
+    stem = "diagnosis_heldout" + ("" if args.candidates == "library" else f"_{args.candidates}")
+    out_json = Path(args.out) / f"{stem}.json"
     history = []
     if out_json.exists():
         if not args.again:
@@ -166,11 +177,11 @@ def main(argv=None) -> int:
     from truths.heldout.forms import HELD_OUT_FORMS
     payload = {"frozen_at": frozen, "held_out_forms": [c.name for c in HELD_OUT_FORMS], "cases": results,
                "machine": common.machine_sentence(common.finish_machine(machine)), "wall_s": time.perf_counter() - t0,
-               "diagnosis_seed": DIAGNOSIS_SEED, "jobs": JOBS, "history": history,
+               "diagnosis_seed": DIAGNOSIS_SEED, "jobs": JOBS, "history": history, "candidates": args.candidates,
                "finished": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
     payload["checks"] = checks(results)
     common.write_text(out_json, json.dumps(payload, indent=2, default=float))
-    common.write_text(Path(args.out) / "diagnosis_heldout.md", render(payload))
+    common.write_text(Path(args.out) / f"{stem}.md", render(payload))
     common.print_checks(payload["checks"])
     return 0 if all(c["pass"] for c in payload["checks"]) else 1
 

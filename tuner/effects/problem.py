@@ -28,6 +28,7 @@ import numpy as np
 
 from ..parallel import SerialBackend, split_rows
 from ..problems.problem import Evaluation, FreeParameter, ParameterSpace
+from ..simulation import stencil
 from ..solvers.archive import EvaluationArchive
 from ..solvers.base import Run
 from ..solvers.least_squares import BatchedLeastSquares
@@ -152,13 +153,25 @@ class EffectProblem(ParameterSpace):
         chunks = split_rows(len(full), max(1, backend.jobs // max(1, len(records))) if len(full) > 1 else 1)
         tasks = [(i, s) for i in range(len(records)) for s in chunks]
         threads = 1
+        # a Jacobian's rows lean on their centre's verification (tuner.simulation.stencil): every part of the
+        # split is simulated with the centre first, in the worker's thread too, so that no row's step
+        # depends on the number of workers
+        shared = stencil.active()
 
         def run(task):
             i, s = task
             rec = records[i]
-            return i, s, simulate_candidate(self.effect, full[s], eff[s], rec.base_acc, rec.fs_hz, outputs=outputs,
-                                            threads=threads, baseline=self.baseline,
-                                            seat_read=getattr(rec, "seat_acc", None))
+            rows = np.arange(len(full))[s]
+            lead = shared and rows.size and rows[0] != 0
+            if lead:
+                rows = np.concatenate([[0], rows])
+            with stencil.shared_verification(shared):
+                r, unstable = simulate_candidate(self.effect, full[rows], eff[rows], rec.base_acc, rec.fs_hz,
+                                                 outputs=outputs, threads=threads, baseline=self.baseline,
+                                                 seat_read=getattr(rec, "seat_acc", None))
+            if lead:
+                r, unstable = {o: v[1:] for o, v in r.items()}, unstable[1:]
+            return i, s, (r, unstable)
 
         parts = backend.map(run, tasks)
         sims = [{o: np.empty((len(full), rec.base_acc.size)) for o in outputs} | {"_unstable": np.zeros(len(full), bool)}
@@ -265,7 +278,8 @@ def polish(problem: EffectProblem, x0, *, backend=None, max_iterations: int = 60
         run.report(batches[0], lsq.best[0], True, {"sum_of_squares": float(R[0] @ R[0])})
 
     u0 = np.clip((np.asarray(x0, dtype=float) - lo) / span, 0.0, 1.0)
-    lsq = BatchedLeastSquares(residuals, n, diff_step=diff_step, jacobian_with_residual=False, on_batch=on_batch)
+    lsq = BatchedLeastSquares(residuals, n, diff_step=diff_step, jacobian_with_residual=False, on_batch=on_batch,
+                              shared_verification=True)
     if n == 0:
         r = lsq.fun(u0)
         u, success, message = u0, True, "no free parameters"

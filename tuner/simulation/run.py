@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from . import stencil
 from .cache import kernel_for
 from .response import Response
 from .step import (CONTRACT, MAX_REFINE, VERIFY_RMS, check_cost,
@@ -36,7 +37,8 @@ def simulate(model, coef, inputs, fs_hz: float, outputs, *, max_step_s: float, c
     without it they are flagged inaccurate), with ``road_index`` (N,) and ``n_t`` output samples.
     ``threads`` caps the worker threads (default: all cores); results do not depend on it.
     ``max_work``: the cost limit [set-sub-steps] (default ``step.max_work()``: $TUNER_MAX_WORK or 1e10).
-    Accuracy contract, verification and refinement: ``tuner.simulation.step``.
+    Accuracy contract, verification and refinement: ``tuner.simulation.step``; inside
+    ``stencil.shared_verification()`` rows near the first share its verification (``stencil``).
     """
     coef = np.ascontiguousarray(coef, dtype=float)
     n = coef.shape[0]
@@ -64,6 +66,9 @@ def simulate(model, coef, inputs, fs_hz: float, outputs, *, max_step_s: float, c
         beyond |= factor > 1
         factor[factor > 1] = 1
     plan = _Plan(n, n_sub, factor, rejected, beyond)
+    if stencil.active():
+        plan.lean = stencil.near_centre(coef)
+        plan.lean[plan.lean] = stencil.same_rate(ratio, np.flatnonzero(plan.lean))
     plan.run_all(batch, ratio)
     return plan.response(batch, ratio, wanted, fs_hz, params, model)
 
@@ -146,6 +151,7 @@ class _Plan:
         self.out = None
         self.worst = np.zeros(n)
         self.fin = np.zeros(n)
+        self.lean = None          # rows that may lean on row 0's verification (``stencil``), or None
 
     def _store(self, rows, res):
         out, worst, fin = res
@@ -190,7 +196,20 @@ class _Plan:
         spring's tangent, the effects' add what in truth stiffens one mode twice), so none is trusted
         to skip it."""
         usable = ~(self.rejected | self.inaccurate) & (self.fin == 0.0)
-        self._verify_rows(batch, np.flatnonzero(usable))
+        if self.lean is None or not usable[0]:
+            self._verify_rows(batch, np.flatnonzero(usable))
+            return
+        k0 = self.n_sub[0]
+        lean = self.lean & usable & (self.n_sub == k0)
+        self._verify_rows(batch, np.flatnonzero(usable & ~lean))
+        leaning = np.flatnonzero(lean)
+        if self.inaccurate[0] or self.n_sub[0] != k0:
+            self._verify_rows(batch, leaning)       # the centre had to be refined: no row leans on it
+            return
+        moved = relative_rms(self.out, np.repeat(self.out[:, :1], leaning.size, axis=1), leaning)
+        ok = moved <= stencil.STENCIL_RMS
+        self.error[leaning[ok]] = self.error[0]
+        self._verify_rows(batch, leaning[~ok])
 
     def _verify_rows(self, batch, rows):
         """Each row's result against a run at twice its sub-steps; a row that fails moves to the finer

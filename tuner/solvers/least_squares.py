@@ -10,10 +10,19 @@ n + 1 points of it in ONE batched call of ``residuals``: the simulator's strengt
   point; cheapest when most trust-region steps are accepted, as near an optimum).
 * False: the residual alone, and the n + 1 points only when scipy asks for the Jacobian (no wasted
   difference points for rejected steps).
+
+With ``shared_verification=True`` a batch of n + 1 points is simulated inside
+``tuner.simulation.stencil.shared_verification()``: the difference points lean on their centre's step
+verification where they may (that module says when), which takes two of the three runs a verified
+simulation costs off all but one point. Only for residuals that simulate every part of a batch split
+over workers with the centre first (``tuner.effects.problem.EffectProblem``), so that a row leans on
+the same centre under any number of workers.
 """
 from __future__ import annotations
 
 import numpy as np
+
+from ..simulation.stencil import shared_verification
 
 
 def _jacobian(R, steps, layout):
@@ -33,18 +42,20 @@ class BatchedLeastSquares:
     ``on_batch(U, R)`` is called after every batch and may raise ``StopLeastSquares``."""
 
     def __init__(self, residuals, n: int, *, diff_step: float, jacobian_with_residual: bool, on_batch=None,
-                 jacobian_layout: str = "F"):
+                 jacobian_layout: str = "F", shared_verification: bool = False):
         if jacobian_layout not in ("C", "F"):
             raise ValueError(f"jacobian_layout must be 'C' or 'F', got {jacobian_layout!r}")
         self.jacobian_layout = jacobian_layout
         self.residuals, self.n = residuals, n
         self.diff_step, self.jacobian_with_residual = diff_step, jacobian_with_residual
         self.on_batch = on_batch
+        self.shared_verification = shared_verification
         self._cache = {}
         self.best = None                  # (sum of squares, u) of the best residual point seen
 
-    def _batch(self, U):
-        R = self.residuals(U)
+    def _batch(self, U, stencil: bool = False):
+        with shared_verification(stencil and self.shared_verification):
+            R = self.residuals(U)
         cost = float(R[0] @ R[0])
         if self.best is None or cost < self.best[0]:
             self.best = (cost, U[0].copy())
@@ -61,7 +72,7 @@ class BatchedLeastSquares:
         if key not in self._cache:
             if self.jacobian_with_residual:
                 U, steps = self._with_differences(u)
-                R = self._batch(U)
+                R = self._batch(U, stencil=True)
                 self._cache.clear()
                 self._cache[key] = (R[0], _jacobian(R, steps, self.jacobian_layout))
             else:
@@ -76,7 +87,7 @@ class BatchedLeastSquares:
             self.fun(u)
         else:                             # the n + 1 points, u itself included, as one batch
             U, steps = self._with_differences(u)
-            R = self._batch(U)
+            R = self._batch(U, stencil=True)
             self._cache.clear()
             self._cache[key] = (R[0], _jacobian(R, steps, self.jacobian_layout))
         return self._cache[key][1]

@@ -1,0 +1,79 @@
+"""Difference stencils: the rows of a finite-difference Jacobian share their centre's step verification.
+
+A forward-difference Jacobian simulates a centre and n points each a small step from it, in one
+batch; verifying every one of them by step halving (``step.py``, rule 2) costs two more runs of the
+whole batch, although the n points are the centre's equations with coefficients a fraction of a
+percent apart. Inside ``with shared_verification():`` (``tuner.solvers.least_squares`` opens it
+around a Jacobian's batch) ``simulate()`` verifies the *first row of each call* (the centre) as
+always, and lets a row *lean* on it, unverified itself, only when all of these hold:
+
+* its coefficients are within STENCIL_REL = 5 % (relative, each one; zeros equal) of the centre's;
+* it runs at the centre's sub-steps, its static rate ratio (where the model has one) within 10 % of
+  the centre's, and it neither diverged nor was flagged;
+* the centre passed its check at that step (a centre that had to be refined takes no row with it);
+* its outputs differ from the centre's by at most STENCIL_RMS = CONTRACT_RMS (relative RMS, worst
+  output): a point whose answer moved further has left the centre's neighbourhood.
+
+Why that keeps the contract: the error e of a row is the centre's e_c plus the change of the error
+over the step, and the change is the integration error *of the increment*: about e_c / y times an
+increment of at most STENCIL_RMS, so below 0.6 CONTRACT_RMS + 0.6 x 0.5 % of CONTRACT_RMS for a
+centre that passed (tests/test_stencil_verification measures the leaning rows' true error on random
+legal seat and effect sets against a converged run). A row that fails any condition is verified on
+its own, as outside a stencil. Leaning rows keep their numbers bit for bit (the check only reads
+them) and report the centre's error estimate.
+
+Whatever the split of a batch over workers, each part is simulated with the centre as its first row
+(``tuner.effects.problem.EffectProblem.simulate``), so a row leans on the same centre under any
+number of workers. Outside the context (every call but a Jacobian's) nothing changes.
+"""
+from __future__ import annotations
+
+import contextlib
+import contextvars
+
+import numpy as np
+
+from .step import CONTRACT_RMS
+
+STENCIL_REL = 0.05
+STENCIL_RATE_REL = 0.10
+STENCIL_RMS = CONTRACT_RMS
+
+_SHARED = contextvars.ContextVar("tuner_stencil_shared", default=False)
+
+
+@contextlib.contextmanager
+def shared_verification(on: bool = True):
+    """Within: ``simulate()`` treats each call's first row as a stencil's centre (see the module)."""
+    token = _SHARED.set(bool(on))
+    try:
+        yield
+    finally:
+        _SHARED.reset(token)
+
+
+def active() -> bool:
+    """Whether the calling thread is inside ``shared_verification()``."""
+    return _SHARED.get()
+
+
+def near_centre(coef: np.ndarray) -> np.ndarray:
+    """(N,) rows (not the first) whose every coefficient is within STENCIL_REL of row 0's."""
+    coef = np.asarray(coef, dtype=float)
+    near = np.zeros(coef.shape[0], dtype=bool)
+    if coef.shape[0] < 2:
+        return near
+    c = coef[0]
+    with np.errstate(invalid="ignore", over="ignore"):
+        close = np.abs(coef[1:] - c) <= STENCIL_REL * np.abs(c)
+    near[1:] = np.all(close & np.isfinite(coef[1:]), axis=1) & bool(np.all(np.isfinite(c)))
+    return near
+
+
+def same_rate(ratio, rows: np.ndarray) -> np.ndarray:
+    """(len(rows),) whether each row's static rate ratio is within STENCIL_RATE_REL of row 0's."""
+    if ratio is None:
+        return np.ones(rows.size, dtype=bool)
+    r = np.asarray(ratio, dtype=float)
+    with np.errstate(invalid="ignore"):
+        return np.abs(r[rows] - r[0]) <= STENCIL_RATE_REL * np.abs(r[0])
