@@ -32,6 +32,7 @@ With ``--candidates shapes|both`` the same protocol runs with the diagnosis's ot
 default (the library's effects) writes ``results/diagnosis_heldout.*``.
 
     python benchmarks/diagnose_heldout.py [--freeze] [--candidates library|shapes|both] [--again WHY] [--out DIR]
+    python benchmarks/diagnose_heldout.py --render-only results/diagnosis_heldout.json
 """
 from __future__ import annotations
 
@@ -140,7 +141,7 @@ def render(p: dict) -> str:
     if p.get("history"):
         lines += ["", "## Earlier runs", ""] + [f"- {h['when']}: {h['why']} (scores then: {h['scores']})"
                                                 for h in p["history"]]
-    lines += ["", f"Machine: {p['machine']}. Wall time {p['wall_s'] / 60:.1f} min.", ""]
+    lines += ["", f"{p['machine']} Wall time {p['wall_s'] / 60:.1f} min.", ""]
     return "\n".join(lines)
 
 
@@ -151,9 +152,15 @@ def main(argv=None) -> int:
     ap.add_argument("--candidates", choices=("library", "shapes", "both"), default="library",
                     help="the diagnosis's physical candidates; another than the default writes "
                          "diagnosis_heldout_<candidates>.*")
+    ap.add_argument("--render-only", type=Path, default=None, metavar="JSON",
+                    help="render an earlier run's JSON again into its .md (nothing is run)")
     args = common.parse(ap, argv)
     if args.freeze:
         return freeze()
+    if args.render_only:
+        payload = json.loads(args.render_only.read_text())
+        common.write_text(args.render_only.with_suffix(".md"), render(payload))
+        return 0
     frozen = check_protocol()
     diagnose_independent.CANDIDATES[0] = args.candidates
     stem = "diagnosis_heldout" + ("" if args.candidates == "library" else f"_{args.candidates}")
