@@ -27,7 +27,9 @@ no truth element allows.
 Fails (a FAIL line) when: fewer than 85 % of the compound cases are named exactly; any case with a
 baseline gap of 3x the noise floor or more gets ``none``; fewer than 7/8 of the other-form singles
 are acceptable or ambiguous with the truth among the names; fewer than 80 % of the proposed tests
-for ambiguous verdicts separate the pair when run on the truth; the timing case takes more than 60 s once its kernels are compiled.
+for ambiguous verdicts separate the pair when run on the truth; the timing case takes more than 30 s
+once its kernels are compiled, or more than 30 s the first time, with an empty kernel cache (issue 31's
+targets; 60 s warm and no cold target before).
 
 History, said so because the rule was changed after a run on these seeds: the first run stopped the
 ladder when a rung removed less than half of what was left; it named 2/10 compound sets exactly and
@@ -176,7 +178,8 @@ TIMING_FORMS = (("zener_foam", 0.5), ("hunt_crossley_stop", 0.6))
 TARGET_COMPOUND_EXACT = 0.85
 TARGET_OTHER_FORMS = 7 / 8
 TARGET_PROPOSALS = 0.80
-TARGET_TIMING_S = 60.0
+TARGET_TIMING_S = 30.0           # warm, kernels compiled (issue 31; 60 s before)
+TARGET_COLD_S = 30.0             # the first diagnosis on a new machine, empty kernel cache (issue 31)
 NONE_GAP_RATIO = 3.0
 CANDIDATES = ["library"]        # --candidates: set once in main, read by every case (and the timing child)
 
@@ -372,9 +375,10 @@ def checks(results, timing) -> list:
            common.check(f"proposed tests separate >= {100 * TARGET_PROPOSALS:.0f} % of the ambiguous pairs when run on the "
                         f"truth ({sep}/{len(amb)})", 100 * sep / max(len(amb), 1), "%",
                         not amb or sep >= TARGET_PROPOSALS * len(amb)),
-           common.check(f"5 records x 40 s with the whole library in <= {TARGET_TIMING_S:g} s (kernels compiled; "
-                        f"{timing['cold_total_s']:.0f} s on first use)", timing["total_s"], "s",
-                        timing["total_s"] <= TARGET_TIMING_S)]
+           common.check(f"5 records x 40 s with every candidate in <= {TARGET_TIMING_S:g} s, kernels compiled",
+                        timing["total_s"], "s", timing["total_s"] <= TARGET_TIMING_S),
+           common.check(f"the same the first time, empty kernel cache, in <= {TARGET_COLD_S:g} s",
+                        timing["cold_total_s"], "s", timing["cold_total_s"] <= TARGET_COLD_S)]
     return out
 
 
