@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import os
 import stat
+import warnings
 
 import numpy as np
 import pytest
@@ -223,15 +224,24 @@ def test_time_in_milliseconds_is_refused_without_a_rate_limit(tmp_path):
     assert "200 Hz" in message
 
 
-def test_acceleration_in_g_without_gravity_is_refused(tmp_path):
-    # a ride record in g: both channels' RMS below the quietest real record in m/s²
+def test_acceleration_quiet_without_unit_is_read_as_si_and_warned(tmp_path):
+    # 0.01 g and 0.05 g, or a quiet ride of 0.01 and 0.05 m/s²: both plausible, so read as m/s² and
+    # said loudly with the fix (issue 32: a quiet record is never refused for being quiet)
     sig = signals()
     sig["base_acc"] = sig["base_acc"] / 9.80665 / 8     # 0.01 g
     sig["seat_acc"] = sig["seat_acc"] / 9.80665         # 0.05 g
-    refused(write(tmp_path, csv_text(sig)), "(column 'base_acc')", "looks like g without gravity",
-            "[units] base_acc = \"g\"", "[units] seat_acc = \"g\"")
+    path = write(tmp_path, csv_text(sig))
+    with pytest.warns(UserWarning, match=r"READ AS m/s²") as caught:
+        rec = load_recording(path)
+    message = str(caught[0].message)
+    for fragment in (str(path), "(column 'base_acc')", 'base_acc = "g"', 'seat_acc = "g"'):
+        assert fragment in message
+    assert rec.read_as["warnings"] == [message]
+    np.testing.assert_array_equal(rec.base_acc, sig["base_acc"])
     text = csv_text(sig).replace("base_acc,seat_acc", "base_acc [m/s^2],seat_acc [m/s^2]", 1)
-    load_recording(write(tmp_path, text, "declared.csv"))   # declared SI: believed
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        load_recording(write(tmp_path, text, "declared.csv"))   # declared SI: believed, no warning
 
 
 def test_constant_acceleration_is_refused(tmp_path):

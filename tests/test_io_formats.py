@@ -236,7 +236,7 @@ def test_uff58_time_responses(tmp_path):
 
 # ---------------------------------------------------------------- refusals: detection and bad maps
 
-def test_rig_export_in_g_and_ms_without_units_is_refused(tmp_path):
+def test_rig_export_without_units_ms_refused_g_warned(tmp_path):
     path = tmp_path / "rig.csv"
     pd.DataFrame({"time": SIG["time"] * 1e3, "base_acc": SIG["base_acc"] / G,
                   "seat_acc": SIG["seat_acc"] / G}).to_csv(path, index=False)
@@ -244,8 +244,8 @@ def test_rig_export_in_g_and_ms_without_units_is_refused(tmp_path):
         load_recording(path, require="seat_acc")
     pd.DataFrame({"time": SIG["time"], "base_acc": SIG["base_acc"] / G,
                   "seat_acc": SIG["seat_acc"] / G}).to_csv(path, index=False)
-    with pytest.raises(RecordingError, match=r"rig.csv \(column 'base_acc'\).*looks like g without gravity"):
-        load_recording(path, require="seat_acc")
+    with pytest.warns(UserWarning, match=r"rig.csv \(column 'base_acc'\).*READ AS m/s².*base_acc = \"g\""):
+        load_recording(path, require="seat_acc")    # plausible in g and in m/s²: read as SI, said loudly
 
 
 @pytest.mark.parametrize("text, key, fragment", [

@@ -208,7 +208,8 @@ def read_toml(path, error=TunerInputError, what: str = "TOML file") -> dict:
         raise error(f"is {human(size)}; a {what} is a few KiB and the limit is {human(limit)} "
                     "(TUNER_MAX_TOML_BYTES).", source=source,
                     fix=f"check that this is the {what} meant, or raise TUNER_MAX_TOML_BYTES")
-    raw = open(path, "rb").read()
+    with open(path, "rb") as f:      # closed at once: a map is read once per file of a batch
+        raw = f.read()
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:

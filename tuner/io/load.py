@@ -32,8 +32,10 @@ the place (text: the 1-based line and the column; binary: the field and the 0-ba
 the fix: the file exists, has a known extension and is not empty; the required channels are
 present (a misspelt name gets "did you mean ...?", a misspelt optional one a ``UserWarning``);
 every cell is a number and finite; at least 2 samples; ``time`` strictly increasing and uniform
-(``TIME_JITTER_TOL``); ``min_fs_hz``, ``min_duration_s``; accelerations not constant; and with
-``check_units=True`` the plausibility of the units (:mod:`tuner.io.plausible`).
+(``TIME_JITTER_TOL``); a clock's rate (epoch time) rounded, said in ``read_as["notes"]``
+(``CLOCK_STEP_RTOL``); ``min_fs_hz``, ``min_duration_s``; accelerations not constant; and with
+``check_units=True`` the plausibility of the units (:mod:`tuner.io.plausible`): an impossible
+level is refused, an ambiguous one read as SI and warned (``read_as["warnings"]``).
 
 Costs, before they are paid (:mod:`tuner.io.limits`): a binary reader lists a file's channels from
 its metadata and reads a channel only when it is one of the signals, after its size (from the file's
@@ -54,9 +56,9 @@ import numpy as np
 from ..errors import RecordingError
 from .formats import EXTENSIONS, reader_for
 from .maps import NO_MAP, as_map
-from .plausible import STANDARD_GRAVITY, check_time_unit, check_units as _check_units
+from .plausible import STANDARD_GRAVITY, ambiguous_level, check_time_unit, check_units as _check_units
 from .recording import Recording
-from .units import SI_UNITS, UnitProblem, si_factor, split_header_unit
+from .units import SI_UNITS, UnitProblem, si_factor, split_header_unit, time_unit_in_name
 
 __all__ = ["load_recording", "load_recordings", "KNOWN_SIGNALS", "UNITS", "TIME_JITTER_TOL",
            "STANDARD_GRAVITY"]
@@ -65,6 +67,13 @@ KNOWN_SIGNALS = ("time", "base_acc", "seat_acc", "travel")
 UNITS = dict(SI_UNITS)
 ALWAYS_REQUIRED = ("time", "base_acc")
 TIME_JITTER_TOL = 1e-3
+# A time column whose values cannot resolve its own step to CLOCK_STEP_RTOL is a clock (UNIX epoch
+# seconds: float64 holds 1.7e9 s to 2.4e-7 s, so 200 Hz reads as 199.995 Hz). Its rate is the
+# median step's, rounded to the nearest whole Hz when that is within RATE_ROUNDING_RTOL (0.1 %: the
+# median step of an epoch clock at 2 kHz is uncertain by 0.05 %; no DAQ rate lies within 0.1 % of a
+# whole number without being it), and time is re-based to start at 0, the clock's start noted.
+CLOCK_STEP_RTOL = 1e-9
+RATE_ROUNDING_RTOL = 1e-3
 _COLUMNS_HELP = ", ".join(f"{n} [{u}]" for n, u in UNITS.items())
 
 
@@ -228,6 +237,8 @@ def _unit_of(label, name, rmap, table):
         return header_unit, "file header"
     if label in table.units:
         return table.units[label], "file"
+    if name == "time" and time_unit_in_name(label):
+        return time_unit_in_name(label), "column name"
     return None, "SI assumed: no units in file or map"
 
 
@@ -352,7 +363,7 @@ def _to_si(raw, name, label, unit, origin, rmap, table, source):
         try:
             factor = si_factor(unit, name)
         except UnitProblem as err:
-            key = f"key units.{name}" if name in rmap.units else table.places.signal(label)
+            key = f"key units.{name}" if name in rmap.units else table.places.unit(label)
             raise RecordingError(f"{err}.", source=rmap.source if name in rmap.units else source, where=key,
                                  fix=f"write the unit pint understands, or map it: [units] {name} = \"...\".") from None
         if factor != 1.0:
@@ -437,7 +448,10 @@ def _judge_part(part, rmap, min_fs_hz, check_units) -> tuple[np.ndarray, str]:
                 "written, write it with more digits (or as index / fs).")
     if check_units and part["how"]["time"]["unit"] == "s" and part["how"]["time"]["unit_from"].startswith("SI"):
         check_time_unit(dt, source, places.signal(tl), tl)
-    fs = 1.0 / dt
+    time, fs, note = _clock_time(time, dt, tl)
+    if note:
+        part["notes"] = [note]
+        part["time_origin_s"] = float(values["time"][0])
     if min_fs_hz is not None and fs < min_fs_hz:
         ms = (" If time is in milliseconds, divide it by 1000: time must be in seconds."
               if fs < 2.0 and fs * 1000 >= min_fs_hz else "")
@@ -448,6 +462,24 @@ def _judge_part(part, rmap, min_fs_hz, check_units) -> tuple[np.ndarray, str]:
     return time, fs_from
 
 
+def _clock_time(time, dt, label):
+    """(time [s], rate [Hz], note or None): a clock's time re-based to 0 at its rounded rate (see
+    CLOCK_STEP_RTOL); any other time column as it is, bit for bit."""
+    resolution = float(np.spacing(np.max(np.abs(time))))
+    if resolution / dt <= CLOCK_STEP_RTOL:
+        return time, 1.0 / dt, None
+    median_fs = 1.0 / dt
+    whole = float(round(median_fs))
+    rounded = whole >= 1.0 and abs(median_fs - whole) <= RATE_ROUNDING_RTOL * whole
+    fs = whole if rounded else median_fs
+    said = (f"rounded to {fs:g} Hz (within {RATE_ROUNDING_RTOL:.1%})" if rounded
+            else f"not within {RATE_ROUNDING_RTOL:.1%} of a whole rate, kept")
+    note = (f"time {label!r} is a clock from {float(time[0]):.15g} s: at that size its values resolve steps only to "
+            f"{resolution:.2g} s, so the median step {dt:.9g} s ({median_fs:.6f} Hz) was {said}; time "
+            "starts at 0")
+    return np.arange(time.size) / fs, fs, note
+
+
 def _assemble(parts, source, rmap, min_duration_s, min_fs_hz, check_units) -> Recording:
     from .resample import align
 
@@ -456,7 +488,8 @@ def _assemble(parts, source, rmap, min_duration_s, min_fs_hz, check_units) -> Re
     time = signals.pop("time")
     main = parts[0]
     n = time.size
-    dt = float(time[1] - time[0]) if resampling else float(np.median(np.diff(time)))
+    rebuilt = resampling or any("time_origin_s" in p for p in parts)    # time made as index / fs: exact step
+    dt = float(time[1] - time[0]) if rebuilt else float(np.median(np.diff(time)))
     fs = 1.0 / dt
     if min_fs_hz is not None and fs < min_fs_hz:
         raise RecordingError(f"the sampling rate is {fs:.6g} Hz but at least {min_fs_hz:g} Hz is needed.",
@@ -476,10 +509,14 @@ def _assemble(parts, source, rmap, min_duration_s, min_fs_hz, check_units) -> Re
                                  "there is no vibration to work with.", source=owner["source"],
                                  where=owner["table"].places.signal(labels[name]),
                                  fix="check the channel (sensor unplugged, wrong channel exported).")
+    warned = []
     if check_units:
         owners = {n: p for p in parts for n in p["values"]}
-        _check_units(signals, how, {n: (owners[n]["source"], owners[n]["table"].places.signal(labels[n]))
-                                    for n in signals}, rmap)
+        places = {n: (owners[n]["source"], owners[n]["table"].places.signal(labels[n])) for n in signals}
+        _check_units(signals, how, places, rmap)
+        warned = [w for w in [ambiguous_level(signals, how, places)] if w]
+    for message in warned:
+        warnings.warn(message, UserWarning, stacklevel=3)
     read_as = {"path": source, "format": None,
                "map": None if rmap is NO_MAP else rmap.source,
                "channels": {n: labels[n] for n in labels},
@@ -488,7 +525,11 @@ def _assemble(parts, source, rmap, min_duration_s, min_fs_hz, check_units) -> Re
                "conversions": {n: {k: h[k] for k in ("scale", "offset", "factor_to_si") if k in h}
                                for n, h in how.items() if any(k in h for k in ("scale", "offset", "factor_to_si"))},
                "fs_hz": fs, "fs_from": axes[0][1], "resampling": resampling,
-               "files": {n: p["source"] for p in parts for n in p["values"]}}
+               "files": {n: p["source"] for p in parts for n in p["values"]},
+               "notes": [note for p in parts for note in p.get("notes", ())], "warnings": warned}
+    origin = next((p["time_origin_s"] for p in parts if "time_origin_s" in p), None)
+    if origin is not None:
+        read_as["time_origin_s"] = origin
     meta = {"format": Path(source).suffix.lower().lstrip("."), **main["table"].meta}
     read_as["format"] = meta["format"]
     return Recording(time=time, base_acc=signals["base_acc"], seat_acc=signals.get("seat_acc"),

@@ -8,12 +8,18 @@ stays well under 1 m. So:
   (steps of 1, 5, 10): milliseconds;
 - an acceleration assumed in m/s² with |mean| in 0.9-1.1 and std < 0.5: g with gravity;
 - any acceleration with |mean| in 8.8-10.8 m/s² and std < 5 m/s²: gravity included;
-- all accelerations assumed in m/s² with RMS about their mean < 0.1 and |mean| < 0.5: g. A small
-  RMS of one channel alone is not taken as g (a base of 0.05 m/s² under a lively seat is real);
 - travel with max |travel| > 1 m: mm.
 
-Declaring the unit (header ``base_acc [m/s^2]`` or ``[units]`` in a map) turns off the checks
-that guess a unit; the gravity check stays, since it holds in any unit.
+These are refused. A level that is plausible both in m/s² and in g is not: all accelerations
+assumed in m/s² with an RMS about their mean below 0.3 and |mean| < 0.5 (a quiet train or smooth
+road at 0.03 m/s², or a ride in g at 0.03 g) are read as m/s² and warned about
+(:func:`ambiguous_level`), with the line that declares the unit. Quiet records are normal; a quiet
+record is never refused for being quiet. One lively channel settles it: in g it would be above
+2.9 m/s², so the quiet one beside it is taken as m/s² without a word (a base of 0.05 m/s² under a
+lively seat is real).
+
+Declaring the unit (header ``base_acc [m/s^2]``, a units row, or ``[units]`` in a map) turns off
+the checks and the warning that guess a unit; the gravity check stays, since it holds in any unit.
 """
 from __future__ import annotations
 
@@ -26,7 +32,8 @@ G_MEAN_BAND = (0.9, 1.1)          # |mean| of an acceleration in g with gravity
 G_MEAN_MAX_STD = 0.5
 GRAVITY_MEAN_BAND = (8.8, 10.8)   # |mean| of an acceleration in m/s² with gravity
 GRAVITY_MAX_STD = 5.0
-G_LEVEL_MAX_RMS = 0.1             # below the quietest seat/base record in m/s², typical in g
+AMBIGUOUS_MAX_RMS = 0.3           # as g, 2.9 m/s²: still a seat level (0.1-3 m/s²); above it only m/s² fits
+AMBIGUOUS_MAX_MEAN = 0.5          # a larger mean is an offset or gravity, judged by the checks above
 TRAVEL_MAX_M = 1.0
 MS_FS_MAX_HZ = 5.0
 MS_FS_PLAUSIBLE_HZ = (50.0, 1e5)
@@ -70,18 +77,6 @@ def check_units(signals: dict, how: dict, places: dict, rmap) -> None:
                                  fix=f"subtract gravity: {name} {sign} {STANDARD_GRAVITY} (or subtract "
                                      f"the record's mean); or in a map: [offset] {name} = {offset:.6g} "
                                      f"(in {how[name]['unit']}).{_ESCAPE}")
-    quiet = [n for n in accs if _assumed(how[n]) and float(np.std(signals[n])) < G_LEVEL_MAX_RMS
-             and abs(float(np.mean(signals[n]))) < 0.5]
-    if accs and len(quiet) == len(accs):
-        levels = ", ".join(f"{n} {float(np.std(signals[n])):.3g}" for n in accs)
-        as_g = ", ".join(f"{float(np.std(signals[n])) * STANDARD_GRAVITY:.3g}" for n in accs)
-        source, where = places[accs[0]]
-        raise RecordingError(f"the RMS levels are {levels} with no unit given: as m/s² that is quieter than any "
-                             f"seat or cab-floor record (0.1-3 m/s²); as g it would be {as_g} m/s². This looks "
-                             "like g without gravity.", source=source, where=where,
-                             fix="name the unit in the header ('base_acc [g]') or in a map: "
-                                 + "; ".join(f"[units] {n} = \"g\"" for n in accs)
-                                 + ". If m/s² is right, declare it: [units] base_acc = \"m/s^2\".")
     travel = signals.get("travel")
     if travel is not None:
         peak = float(np.max(np.abs(travel)))
@@ -91,3 +86,21 @@ def check_units(signals: dict, how: dict, places: dict, rmap) -> None:
                                  f"under {TRAVEL_MAX_M:g} m, so this looks like mm.", source=source, where=where,
                                  fix="divide travel by 1000: it must be in metres; or in a map: "
                                      f"[units] travel = \"mm\".{_ESCAPE}")
+
+
+def ambiguous_level(signals: dict, how: dict, places: dict) -> str | None:
+    """A warning (file, channels, levels, the one-line fix) when every acceleration's unit is assumed
+    and its level is plausible both in m/s² and in g; None otherwise. Read as m/s², never refused."""
+    accs = [n for n in ("base_acc", "seat_acc") if signals.get(n) is not None]
+    if not accs or not all(_assumed(how[n]) for n in accs):
+        return None
+    if not all(float(np.std(signals[n])) < AMBIGUOUS_MAX_RMS and abs(float(np.mean(signals[n]))) < AMBIGUOUS_MAX_MEAN
+               for n in accs):
+        return None
+    levels = ", ".join(f"{n} {float(np.std(signals[n])):.3g} m/s²" for n in accs)
+    as_g = ", ".join(f"{float(np.std(signals[n])) * STANDARD_GRAVITY:.3g}" for n in accs)
+    source, where = places[accs[0]]
+    return (f"{source} ({where}): no unit given and the RMS levels ({levels}) fit both m/s² (a quiet ride) and g "
+            f"(then {as_g} m/s²): READ AS m/s². If the file is in g, say so: [units] "
+            + " and ".join(f"{n} = \"g\"" for n in accs) + " in a map (--map MAP.toml) or a header '"
+            + f"{accs[0]} [g]'; if m/s² is right, declare it ('{accs[0]} [m/s^2]') to silence this.")

@@ -13,7 +13,8 @@ class Recording:
 
     ``read_as`` says how the file was read (:func:`tuner.io.load.load_recording` fills it): path,
     format, map, channels (tuner name -> name in the file), units as recorded and where each
-    unit came from, conversions applied, fs_hz and where the rate came from, resampling.
+    unit came from, conversions applied, fs_hz and where the rate came from, resampling, notes
+    on how the file was read (a clock's rate rounded) and warnings (a unit read as SI on a guess).
     Empty for recordings made in memory."""
 
     time: np.ndarray
@@ -82,6 +83,10 @@ class Recording:
         said += f"; {r.get('fs_hz', self.fs_hz):g} Hz from {r.get('fs_from', 'time')}"
         if r.get("resampling"):
             said += f"; {r['resampling']}"
+        for note in r.get("notes", ()):
+            said += f"; {note}"
+        for warning in r.get("warnings", ()):
+            said += f"; WARNING: {warning}"
         if r.get("map"):
             said += f"; map {r['map']}"
         return f"{self.source} ({r.get('format')}): {said}"

@@ -10,7 +10,8 @@ from __future__ import annotations
 import re
 from functools import lru_cache
 
-__all__ = ["SI_UNITS", "QUANTITIES", "split_header_unit", "si_factor", "UnitProblem"]
+__all__ = ["SI_UNITS", "QUANTITIES", "split_header_unit", "si_factor", "UnitProblem", "units_row_unit",
+           "time_unit_in_name"]
 
 SI_UNITS = {"time": "s", "base_acc": "m/s²", "seat_acc": "m/s²", "travel": "m"}
 QUANTITIES = {"time": "time", "base_acc": "acceleration", "seat_acc": "acceleration", "travel": "length"}
@@ -32,6 +33,36 @@ def split_header_unit(label: str) -> tuple[str, str | None]:
         return label.strip(), None
     unit = (m.group("b") if m.group("b") is not None else m.group("p")).strip()
     return m.group("name").strip(), unit or None
+
+
+_UNIT_PLACEHOLDERS = {"", "-", "--", "—", "[]", "()", "[-]", "(-)"}    # DAQs write these for "no unit"
+_BRACKETED = re.compile(r"^\s*(?:\[(?P<b>[^\[\]]*)\]|\((?P<p>[^()]*)\))\s*$")
+_TIME_NAME_UNIT = re.compile(r"(?:^|[_\s.-])(?P<unit>s|ms|us|µs|ns|min)$", re.IGNORECASE)
+
+
+def units_row_unit(cell: str) -> str | None:
+    """The unit a cell of a units row states ('[s]' -> 's', '(m/s^2)' -> 'm/s^2', '-' -> None).
+
+    Raises UnitProblem when the cell is not a unit at all (a name, a number): the caller then knows
+    the line is not a units row. Any dimension is accepted here; whether it fits the channel is
+    decided when the channel is converted (si_factor)."""
+    text = cell.strip()
+    m = _BRACKETED.match(text)
+    if m:
+        text = (m.group("b") if m.group("b") is not None else m.group("p")).strip()
+    if text in _UNIT_PLACEHOLDERS:
+        return None
+    try:
+        _registry().parse_units(_pint_text(text, "acceleration")[1])
+    except Exception as err:      # pint's parser raises many types on a name or a number (see si_factor)
+        raise UnitProblem(f"{cell!r} is not a unit ({type(err).__name__})") from None
+    return text
+
+
+def time_unit_in_name(label: str) -> str | None:
+    """'t_ms' -> 'ms', 'Zeit_s' -> 's': a unit written as the last word of a time channel's name."""
+    m = _TIME_NAME_UNIT.search(split_header_unit(label)[0])
+    return m.group("unit") if m and len(m.group(0)) < len(label.strip()) else None
 
 
 @lru_cache(maxsize=1)

@@ -19,11 +19,16 @@ __all__ = ["Table", "LinePlaces", "IndexPlaces", "reader_for", "EXTENSIONS", "ve
 
 
 class LinePlaces:
-    """Places in a text file: 1-based line numbers of the header and of every sample."""
+    """Places in a text file: 1-based line numbers of the header, the units row if any, every sample."""
 
-    def __init__(self, header_line: int, lines: np.ndarray):
+    def __init__(self, header_line: int, lines: np.ndarray, units_line: int | None = None):
         self.header = f"line {header_line}"
         self.lines = lines
+        self.units_line = units_line
+
+    def unit(self, name: str) -> str:
+        """Where the file states ``name``'s unit: its cell of the units row (or the header)."""
+        return f"line {self.units_line}, column '{name}'" if self.units_line else self.signal(name)
 
     def sample(self, i: int) -> str:
         return f"line {int(self.lines[i])}"
@@ -51,6 +56,9 @@ class IndexPlaces:
 
     def signal(self, name: str) -> str:
         return f"{self.word} '{name}'"
+
+    def unit(self, name: str) -> str:
+        return self.signal(name)
 
 
 @dataclass

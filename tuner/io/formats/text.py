@@ -4,10 +4,14 @@ UTF-8 (a BOM is allowed) or the map's ``read.encoding``; other bytes are read as
 Line ends ``\\n``, ``\\r\\n`` or ``\\r``. Lines before the header (``#`` comments, blank lines
 and DAQ metadata such as ``Messung: Sitz 12``) are kept in ``meta["comments"]``. The header is
 the first line that holds the mapped channel names, or without a map a tuner name (``time``,
-``base_acc [g]``); failing that, the first line that is neither blank nor a comment. The
-delimiter (``,`` ``;`` tab ``|``) is the map's or the one that splits the header; a decimal
-comma is recognised in ``;``/tab files. Cells are converted by numpy exactly as Python's
-``float`` reads them, so a file written with ``repr`` reads back to the same bits.
+``base_acc [g]``); failing that, the line above the first all-numeric line. The delimiter
+(``,`` ``;`` tab ``|``, or runs of spaces and tabs as in ``x y z`` dumps) is the map's or the one
+that splits the header (whitespace only when no other delimiter does and the first data row splits
+the same way); a decimal comma is recognised in ``;``/tab/whitespace files. A *units row* under the
+names (``s;m/s²;g``, ``[s]``, ``(m/s^2)``, ``-`` for none; Dewesoft, HBM catman and NI DIAdem write
+one) is read as the channels' units when every cell is a unit pint knows. Cells are converted by
+numpy exactly as Python's ``float`` reads them, so a file written with ``repr`` reads back to the
+same bits.
 """
 from __future__ import annotations
 
@@ -19,11 +23,12 @@ import numpy as np
 
 from ...errors import RecordingError
 from ..limits import check_bytes, check_count, human, setting
-from ..units import split_header_unit
+from ..units import UnitProblem, split_header_unit, units_row_unit
 from . import LinePlaces, Table
 
 CANDIDATE_SEPARATORS = (",", ";", "\t", "|")
-_SEP_NAMES = {",": "','", ";": "';'", "\t": "tab", "|": "'|'", r"\s+": "whitespace"}
+WHITESPACE = r"\s+"         # runs of spaces/tabs; tried last, so a header 'base_acc [g],...' stays one field
+_SEP_NAMES = {",": "','", ";": "';'", "\t": "tab", "|": "'|'", WHITESPACE: "whitespace"}
 _DECIMAL_COMMA = re.compile(r"^\s*[+-]?\d*,\d+([eE][+-]?\d+)?\s*$")
 HEADER_SEARCH_LINES = 200
 KNOWN = ("time", "base_acc", "seat_acc", "travel")
@@ -35,7 +40,7 @@ _CHUNK = 1 << 16
 
 
 def _split(line: str, sep: str) -> list[str]:
-    if sep == r"\s+":
+    if sep == WHITESPACE:
         return line.split()
     return [f.strip() for f in next(csv.reader([line], delimiter=sep))] if line else [""]
 
@@ -48,7 +53,7 @@ def _holds(fields: list[str], wanted) -> bool:
 
 def _find_header(lines, start, wanted, sep_declared):
     """(index of the header line, delimiter) or (None, None)."""
-    seps = (sep_declared,) if sep_declared else CANDIDATE_SEPARATORS
+    seps = (sep_declared,) if sep_declared else CANDIDATE_SEPARATORS + (WHITESPACE,)
     for i in range(start, min(len(lines), start + HEADER_SEARCH_LINES)):
         line = lines[i]
         if not line.strip() or line.lstrip().startswith("#"):
@@ -60,24 +65,62 @@ def _find_header(lines, start, wanted, sep_declared):
 
 
 def _line_above_data(lines, start, sep_declared) -> int:
-    """The last non-blank line above the first all-numeric line: the header of an export whose
-    column names tuner does not know (metadata lines above it); ``start`` if there is none."""
-    above = None
+    """The last non-blank line above the first all-numeric line, or above the units row over it:
+    the header of an export whose column names tuner does not know (metadata lines above it);
+    ``start`` if there is none."""
+    above = []
     for i in range(start, min(len(lines), start + HEADER_SEARCH_LINES)):
         line = lines[i]
         if not line.strip() or line.lstrip().startswith("#"):
             continue
-        seps = (sep_declared,) if sep_declared else [c for c in CANDIDATE_SEPARATORS if c in line] or [","]
-        if any(all(_is_number(f.replace(",", ".")) for f in _split(line, sep)) for sep in seps):
-            return start if above is None else above
-        above = i
+        seps = (sep_declared,) if sep_declared else [c for c in CANDIDATE_SEPARATORS if c in line] or [WHITESPACE]
+        numeric = [sep for sep in seps if all(_is_number(f.replace(",", ".")) for f in _split(line, sep))]
+        if numeric:
+            if len(above) > 1 and _units_row(lines, above[-2], numeric[0]) is not None:
+                return above[-2]
+            return above[-1] if above else start
+        above.append(i)
     return start
 
 
-def _guess_separator(header: str) -> str:
-    counts = {sep: header.count(sep) for sep in CANDIDATE_SEPARATORS}
+def _guess_separator(lines, header: int) -> str:
+    """The delimiter that splits the header line most; whitespace for a dump such as 'x y z' over
+    '0.1 0.2 9.8' (no other delimiter, and the next line has as many whitespace fields)."""
+    text = lines[header]
+    counts = {sep: text.count(sep) for sep in CANDIDATE_SEPARATORS}
     best = max(counts, key=counts.get)
-    return best if counts[best] else ","
+    if counts[best]:
+        return best
+    fields = len(text.split())
+    following = _next_content(lines, header)
+    if fields > 1 and following is not None and len(lines[following].split()) == fields:
+        return WHITESPACE
+    return ","
+
+
+def _next_content(lines, i) -> int | None:
+    """The index of the first line after ``i`` that is not blank, or None."""
+    for j in range(i + 1, len(lines)):
+        if lines[j].strip():
+            return j
+    return None
+
+
+def _units_row(lines, header, sep) -> list | None:
+    """The units stated in the line under the header ([unit or None per column]), or None when that
+    line is not a units row: a row of as many cells as the header, none a number, each a unit pint
+    reads (or a placeholder such as '-'), at least one of them a unit."""
+    j = _next_content(lines, header)
+    if j is None or lines[j].lstrip().startswith("#"):
+        return None
+    cells, width = _split(lines[j], sep), len(_split(lines[header], sep))
+    if len(cells) != width or any(_is_number(c.replace(",", ".")) for c in cells if c):
+        return None
+    try:
+        units = [units_row_unit(c) for c in cells]
+    except UnitProblem:
+        return None
+    return units if any(units) else None
 
 
 def _price(file, source) -> None:
@@ -141,7 +184,7 @@ def read(file, source, rmap, wanted=None) -> Table:
         if labels:
             _refuse_missing_mapped(lines, start, wanted, rmap, source)
         i = _line_above_data(lines, start, rmap.delimiter)
-        sep = rmap.delimiter or _guess_separator(lines[i])
+        sep = rmap.delimiter or _guess_separator(lines, i)
     comments = [s.strip().lstrip("#").strip() for s in lines[:i] if s.strip()]
     header_line = i + 1
     where = f"line {header_line}"
@@ -160,8 +203,10 @@ def read(file, source, rmap, wanted=None) -> Table:
                                      f"{', '.join(map(str, cols))}).", source=source, where=where,
                                      fix="keep one of them, or rename the others.")
 
+    stated = _units_row(lines, i, sep)
+    units_line = None if stated is None else _next_content(lines, i) + 1
     data, line_numbers = [], []
-    for j in range(i + 1, len(lines)):
+    for j in range(units_line or i + 1, len(lines)):
         line = lines[j]
         if not line.strip():
             continue
@@ -180,7 +225,7 @@ def read(file, source, rmap, wanted=None) -> Table:
     _check_widths(data, line_numbers, sep, quoted, width, header_line, source)
     decimal = rmap.decimal or _detect_decimal(data, sep)
     cells = _cells(data, sep, width, source) if data else None
-    places = LinePlaces(header_line, np.asarray(line_numbers))
+    places = LinePlaces(header_line, np.asarray(line_numbers), units_line)
 
     def load(name: str) -> np.ndarray:
         if cells is None:
@@ -192,12 +237,16 @@ def read(file, source, rmap, wanted=None) -> Table:
 
     meta.update(comments=comments, delimiter=_SEP_NAMES.get(sep, repr(sep)), decimal=decimal,
                 header_line=header_line)
-    return Table(names=names, load=load, places=places, kind="column", meta=meta)
+    units = {}
+    if stated is not None:
+        meta["units_line"] = units_line
+        units = {n: u for n, u in zip(names, stated) if n and u}
+    return Table(names=names, load=load, places=places, kind="column", units=units, meta=meta)
 
 
 def _refuse_missing_mapped(lines, start, wanted, rmap, source):
     first = lines[start]
-    sep = rmap.delimiter or _guess_separator(first)
+    sep = rmap.delimiter or _guess_separator(lines, start)
     fields = _split(first, sep)
     for signal, label in wanted.items():
         if label not in fields:
@@ -215,7 +264,7 @@ def _refuse_missing_mapped(lines, start, wanted, rmap, source):
 
 
 def _check_widths(data, line_numbers, sep, quoted, width, header_line, source):
-    if sep == r"\s+":
+    if sep == WHITESPACE:
         counts = [len(s.split()) for s in data]
     elif quoted:
         counts = [len(r) for r in csv.reader(data, delimiter=sep)]
@@ -240,7 +289,7 @@ def _detect_decimal(data, sep) -> str:
     if sep == ",":
         return "."
     for line in data[:50]:
-        for cell in _split(line, sep) if sep != r"\s+" else line.split():
+        for cell in _split(line, sep):
             if _DECIMAL_COMMA.match(cell):
                 return ","
     return "."
@@ -252,7 +301,7 @@ def _cells(data, sep, width, source) -> list[list[str]]:
 
     frame = pd.read_csv(io.StringIO("\n".join(data)), sep=sep, header=None, dtype=str, na_filter=False,
                         keep_default_na=False, skip_blank_lines=False, quotechar='"',
-                        engine="python" if sep == r"\s+" else "c", names=list(range(width)))
+                        engine="c", names=list(range(width)))
     if len(frame) != len(data):
         raise RecordingError("a double quote is not closed; a quoted field cannot span lines.",
                              source=source, fix="remove the stray '\"' or close the quote.")
