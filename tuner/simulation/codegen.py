@@ -17,7 +17,8 @@ neither reorders nor contracts into FMA):
 Layout: sets in chunks of ``model.chunk`` with the set loop innermost (LLVM vectorises the update
 across the chunk); no reductions across sets, so a set's numbers do not depend on the batch split or
 the thread count. Outputs go to out[slot, set, sample]: each output is a C-contiguous (N, T) block,
-written per sample by a loop of its own (only the outputs a call asks for are computed).
+written per sample by one loop that evaluates the output function once (all outputs) and stores
+those the call asks for.
 Divergence: a state that leaves the finite numbers never comes back (inf + finite = inf, NaN
 sticks), so the final states flag every diverged set: fin_out = sum of 0 x state is 0 or NaN.
 """
@@ -126,18 +127,20 @@ def kernel_source(model) -> str:
         for i in range(ni):
             add(f"{ind}    uk_{i} = inputs[{i}, k]")
     n_out = len(model.outputs)
-    # one loop per wanted output, each keeping only its own result of the inlined output function:
-    # the compiler then drops what that output does not need (an output the call did not ask for
-    # costs nothing, and a cheap one is not charged for an expensive neighbour)
+    # one loop, one inlined call of the output function for all outputs, each stored if wanted: numba
+    # inlines (copies) the function once per call site, and the copies were most of a kernel's compile
+    # time (a loop per output, as before 2026-12-24, compiled a composed seat kernel in 1.4-1.8x the
+    # time, bit for bit the same numbers); the outputs are computed once per sample against four
+    # right-hand sides per sub-step, so the unwanted ones cost little
+    add(f"{ind}    for j in range(b):")
+    if model.input_mode == "stages":
+        add(f"{ind}        r = road_index[i0 + j]")
+        for q in range(ni):
+            add(f"{ind}        uk_{q} = inputs[r, {q}, 2 * k * n_sub]")
+    add(f"{ind}        o = {_call('_outputs', [f'S{q}[j]' for q in range(ns)], [f'uk_{q}' for q in range(ni)], coefs, consts)}")
     for i in range(n_out):
-        add(f"{ind}    if slot[{i}] >= 0:")
-        add(f"{ind}        for j in range(b):")
-        if model.input_mode == "stages":
-            add(f"{ind}            r = road_index[i0 + j]")
-            for q in range(ni):
-                add(f"{ind}            uk_{q} = inputs[r, {q}, 2 * k * n_sub]")
-        add(f"{ind}            out[slot[{i}], i0 + j, k] = "
-            f"{_call('_outputs', [f'S{q}[j]' for q in range(ns)], [f'uk_{q}' for q in range(ni)], coefs, consts)}[{i}]")
+        add(f"{ind}        if slot[{i}] >= 0:")
+        add(f"{ind}            out[slot[{i}], i0 + j, k] = o[{i}]")
     add(f"{ind}for j in range(b):")
     add(f"{ind}    fin_out[i0 + j] = {' + '.join(f'0.0 * S{i}[j]' for i in range(ns))}")
     if model.running_rate:
