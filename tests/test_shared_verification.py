@@ -1,4 +1,6 @@
-"""A Jacobian's rows lean on their centre's step verification (``tuner.simulation.stencil``).
+"""Rows that need not be verified on their own (``tuner.simulation.verification``): a Jacobian's rows
+lean on their centre's step verification, a search's screening runs unverified, a fit's answer is
+verified.
 
 Truth is DOP853 on the same equations (``test_accuracy_contract``'s harness, written apart from the
 kernel): every row a shared verification returns as valid is within the contract; rows that lean keep
@@ -16,7 +18,7 @@ from tuner.effects.baselines import NAMES, coefficients
 from tuner.effects.compose import composed_model
 from tuner.effects.kernel import checked_effect_inputs, simulate_effects
 from tuner.models import seat
-from tuner.simulation import stencil
+from tuner.simulation import verification
 from tuner.simulation.step import CONTRACT_RMS
 
 EFFECTS = ("end_stop", "hysteresis", "frame_mode")
@@ -52,7 +54,7 @@ def stencils(rng, n_centres, step=2e-3):
 
 def run(effects, full, blocks, base, shared):
     """One simulate() call per stencil (the centre first), as a Jacobian's batch is simulated."""
-    with stencil.shared_verification(shared), np.errstate(all="ignore"):
+    with verification.shared_verification(shared), np.errstate(all="ignore"):
         return simulate_effects(effects, full, blocks, base, FS_HZ, outputs=("seat_acc", "travel", "rel_vel"))
 
 
@@ -113,7 +115,43 @@ def test_the_answer_does_not_depend_on_the_workers():
     x0 = problem.x0
     n = len(x0)
     X = np.vstack([x0] + [x0 + 2e-3 * (problem.upper - problem.lower) * np.eye(n)[i] for i in range(n)])
-    with stencil.shared_verification():
+    with verification.shared_verification():
         serial = problem.residuals(X, backend=SerialBackend())
         split = problem.residuals(X, backend=JoblibBackend(jobs=4))
     np.testing.assert_array_equal(serial, split)
+
+
+def test_screening_runs_unverified_and_says_so():
+    base = band_noise(1.0, 2.0, seed=3104, band=(0.5, 40.0))
+    full = np.array([[70.0, 2e4, 1e6, 1e6, 500.0, 800.0, 600.0, 30.0]])
+    stop = get_effect("end_stop").default_values()[None, :]
+    with verification.screening(), np.errstate(all="ignore"):
+        screened = simulate_effects([get_effect("end_stop")], full, [stop], base, FS_HZ, outputs=("seat_acc",))
+    verified = simulate_effects([get_effect("end_stop")], full, [stop], base, FS_HZ, outputs=("seat_acc",))
+    assert screened.contract == verification.SCREENING and np.isnan(screened.error_estimate[0])
+    assert verified.contract != verification.SCREENING and verified.error_estimate[0] <= CONTRACT_RMS
+    # a set within the contract at the caller's step: the same numbers, checked or not
+    np.testing.assert_array_equal(screened["seat_acc"], verified["seat_acc"])
+
+
+def test_a_fits_answer_is_simulated_verified_and_worker_independent():
+    """polish screens its lone trial points and lets a Jacobian lean on its centre; its answer is the
+    verified objective at its point, and the same under 1 and 4 workers."""
+    from tuner.datasets.blind import make_case
+    from tuner.effects.baselines import get_baseline
+    from tuner.effects.problem import EffectProblem, polish
+    from tuner.parallel import JoblibBackend, SerialBackend
+
+    case = make_case("end_stop", 0.5, seed=47, duration_s=4.0)
+    problem = EffectProblem(get_baseline("seat"), get_effect("end_stop"), case.train)
+    one = polish(problem, problem.x0, backend=SerialBackend(), max_iterations=8)
+    four = polish(problem, problem.x0, backend=JoblibBackend(jobs=4), max_iterations=8)
+    np.testing.assert_array_equal(one.x, four.x)
+    assert one.f == four.f
+    # outside every context: verified (to rounding: the fit sums its squares with a dot, evaluate with einsum)
+    assert abs(one.f - float(problem.evaluate(one.x[None, :]).F[0])) <= 1e-12 * one.f
+    X = np.repeat(problem.x0[None, :], 3, axis=0) * (1 + 1e-3 * np.arange(3))[:, None]
+    with verification.screening():
+        a = problem.residuals(X, backend=SerialBackend())
+        b = problem.residuals(X, backend=JoblibBackend(jobs=4))
+    np.testing.assert_array_equal(a, b)

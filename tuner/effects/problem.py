@@ -28,7 +28,7 @@ import numpy as np
 
 from ..parallel import SerialBackend, split_rows
 from ..problems.problem import Evaluation, FreeParameter, ParameterSpace
-from ..simulation import stencil
+from ..simulation import verification
 from ..solvers.archive import EvaluationArchive
 from ..solvers.base import Run
 from ..solvers.least_squares import BatchedLeastSquares
@@ -153,10 +153,10 @@ class EffectProblem(ParameterSpace):
         chunks = split_rows(len(full), max(1, backend.jobs // max(1, len(records))) if len(full) > 1 else 1)
         tasks = [(i, s) for i in range(len(records)) for s in chunks]
         threads = 1
-        # a Jacobian's rows lean on their centre's verification (tuner.simulation.stencil): every part of the
-        # split is simulated with the centre first, in the worker's thread too, so that no row's step
-        # depends on the number of workers
-        shared = stencil.active()
+        # a Jacobian's rows lean on their centre's verification, a search's screening is not verified
+        # (tuner.simulation.verification): every part of the split is simulated with the centre first and
+        # in the caller's contexts, in the worker's thread too, so that no row's step depends on the workers
+        shared, screened = verification.active(), verification.screened()
 
         def run(task):
             i, s = task
@@ -165,7 +165,7 @@ class EffectProblem(ParameterSpace):
             lead = shared and rows.size and rows[0] != 0
             if lead:
                 rows = np.concatenate([[0], rows])
-            with stencil.shared_verification(shared):
+            with verification.shared_verification(shared), verification.screening(screened):
                 r, unstable = simulate_candidate(self.effect, full[rows], eff[rows], rec.base_acc, rec.fs_hz,
                                                  outputs=outputs, threads=threads, baseline=self.baseline,
                                                  seat_read=getattr(rec, "seat_acc", None))
@@ -278,15 +278,17 @@ def polish(problem: EffectProblem, x0, *, backend=None, max_iterations: int = 60
         run.report(batches[0], lsq.best[0], True, {"sum_of_squares": float(R[0] @ R[0])})
 
     u0 = np.clip((np.asarray(x0, dtype=float) - lo) / span, 0.0, 1.0)
+    # a Jacobian's points lean on their centre's step verification, lone trial points are screened, the
+    # answer is simulated verified (``tuner.simulation.verification``)
     lsq = BatchedLeastSquares(residuals, n, diff_step=diff_step, jacobian_with_residual=False, on_batch=on_batch,
-                              shared_verification=True)
+                              verification="centres")
     if n == 0:
-        r = lsq.fun(u0)
+        r = lsq.final(u0)
         u, success, message = u0, True, "no free parameters"
     else:
         with np.errstate(over="ignore"):        # a point whose residuals overflow is just a bad point
             u, success, message, _ = lsq.solve(u0, max_nfev=max_iterations, x_scale=1.0, ftol=tol, xtol=tol, gtol=tol)
-        r = lsq.fun(u)
+        r = lsq.final(u)
     x = lo + u * span
     b, e = problem.as_dicts(x)
     result = run.result(x, float(r @ r), (), True, "converged" if success else "max_evaluations", message, {})

@@ -5,7 +5,8 @@
   check, how inputs are supplied, threads or ``prange``);
 * ``codegen``: the one kernel template, generated as source per model;
 * ``cache``: the one folder of generated kernels (``$TUNER_KERNEL_CACHE``), source hash in the name;
-* ``step``: the one step rule and the one stability check;
+* ``step``: the one step rule, the one stability check and the one accuracy contract;
+* ``verification``: which rows need not be verified on their own (a Jacobian's, a search's screening);
 * ``llvm_names``: lets LLVM read the long block names deep inlining gives a kernel;
 * ``response.Response``: the one response type (``r["seat_acc"]``, ``.unstable``, ``.to_frame()``);
 * ``run.simulate``: runs a model's kernel on a batch; ``registry.MODELS``: the declared models.

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from . import stencil
+from . import verification
 from .cache import kernel_for
 from .response import Response
 from .step import (CONTRACT, MAX_REFINE, VERIFY_RMS, check_cost,
@@ -38,7 +38,8 @@ def simulate(model, coef, inputs, fs_hz: float, outputs, *, max_step_s: float, c
     ``threads`` caps the worker threads (default: all cores); results do not depend on it.
     ``max_work``: the cost limit [set-sub-steps] (default ``step.max_work()``: $TUNER_MAX_WORK or 1e10).
     Accuracy contract, verification and refinement: ``tuner.simulation.step``; inside
-    ``stencil.shared_verification()`` rows near the first share its verification (``stencil``).
+    ``verification.shared_verification()`` rows near the first share its verification, inside
+    ``verification.screening()`` none is verified (``tuner.simulation.verification``).
     """
     coef = np.ascontiguousarray(coef, dtype=float)
     n = coef.shape[0]
@@ -66,9 +67,10 @@ def simulate(model, coef, inputs, fs_hz: float, outputs, *, max_step_s: float, c
         beyond |= factor > 1
         factor[factor > 1] = 1
     plan = _Plan(n, n_sub, factor, rejected, beyond)
-    if stencil.active():
-        plan.lean = stencil.near_centre(coef)
-        plan.lean[plan.lean] = stencil.same_rate(ratio, np.flatnonzero(plan.lean))
+    plan.screen = verification.screened()
+    if verification.active():
+        plan.lean = verification.near_centre(coef)
+        plan.lean[plan.lean] = verification.same_rate(ratio, np.flatnonzero(plan.lean))
     plan.run_all(batch, ratio)
     return plan.response(batch, ratio, wanted, fs_hz, params, model)
 
@@ -151,7 +153,8 @@ class _Plan:
         self.out = None
         self.worst = np.zeros(n)
         self.fin = np.zeros(n)
-        self.lean = None          # rows that may lean on row 0's verification (``stencil``), or None
+        self.lean = None          # rows that may lean on row 0's verification (``verification``), or None
+        self.screen = False       # a search's screening call: no step-halving check (``verification``)
 
     def _store(self, rows, res):
         out, worst, fin = res
@@ -173,7 +176,8 @@ class _Plan:
         self.run_groups(batch, np.flatnonzero(active))
         if batch.model.running_rate:
             self._refine_running(batch, active)
-        self._verify(batch)
+        if not self.screen:
+            self._verify(batch)
 
     def _refine_running(self, batch, active):
         # the running estimate is known only after the run: sets beyond the accuracy limit run again
@@ -207,7 +211,7 @@ class _Plan:
             self._verify_rows(batch, leaning)       # the centre had to be refined: no row leans on it
             return
         moved = relative_rms(self.out, np.repeat(self.out[:, :1], leaning.size, axis=1), leaning)
-        ok = moved <= stencil.STENCIL_RMS
+        ok = moved <= verification.STENCIL_RMS
         self.error[leaning[ok]] = self.error[0]
         self._verify_rows(batch, leaning[~ok])
 
@@ -262,7 +266,8 @@ class _Plan:
         return Response(time=np.arange(batch.n_t) * (1.0 / fs_hz), outputs=result, params=params,
                         unstable=unstable, step_ratio=step_ratio, step_s=batch.h, fs_hz=float(fs_hz),
                         units={k: model.outputs[k] for k in wanted}, inaccurate=self.inaccurate.copy(),
-                        substeps=self.n_sub.copy(), error_estimate=self.error.copy(), contract=CONTRACT)
+                        substeps=self.n_sub.copy(), error_estimate=self.error.copy(),
+                        contract=verification.SCREENING if self.screen else CONTRACT)
 
 
 def _factor_for(err):

@@ -29,7 +29,9 @@ Hence the rule, per set:
    known): beyond it the h/2 run of the check below is itself outside RK4's accurate range (z/2 > 1,
    per-step error above 0.8 %) and, beyond 2.785, a stiff mode bounded by a saturation (friction)
    chatters alike at h and h/2 (measured: 24 and 48 sub-steps agreed on an answer 175 % off);
-2. every set that ran is *verified* by step halving: the same rows at h/2, and the difference
+2. every set that ran is *verified* by step halving (``verification`` says where a row need not be:
+   a Jacobian's difference points that lean on their centre, a search's screening values, which are
+   never returned): the same rows at h/2, and the difference
    |y_h - y_h/2| x 16/15 (relative RMS, worst output) must be within VERIFY_RMS = 0.6 x CONTRACT_RMS:
    on random legal seat sets, friction and damper switches included, that difference was never below
    0.65 of the true error (the 2h Richardson estimate fell to 1/25 of it: RK4 is not 4th order at a

@@ -1,4 +1,18 @@
-"""Difference stencils: the rows of a finite-difference Jacobian share their centre's step verification.
+"""Which rows of a simulate() call are verified by step halving on their own, and which need not be.
+
+Outside both contexts below, every row is (``step.py``, rule 2). Two kinds of call need less:
+
+**Screening** (``with screening():``): a search's values that only choose where to look next and
+are never returned: a fit's scan of random starts and a least-squares fit's lone trial points
+(``tuner.solvers.least_squares``). They run at the caller's step, refined where the static rate
+estimate asks (rule 1), without the halving check, and their Responses say so (``contract``
+``SCREENING``, error estimates NaN). Every point a fit keeps is simulated again verified: each
+accepted trial point is the centre of its Jacobian's batch, verified there, and a fit's answer is
+evaluated verified once more at its end, so no number a fit or the diagnosis returns comes from a
+screened run. Why not verify them: a lone point runs without the SIMD lanes a batch fills, and its
+check cost twice its run; the fits of one diagnosis spent about half of their simulation there.
+
+**Difference stencils**: the rows of a finite-difference Jacobian share their centre's verification.
 
 A forward-difference Jacobian simulates a centre and n points each a small step from it, in one
 batch; verifying every one of them by step halving (``step.py``, rule 2) costs two more runs of the
@@ -23,8 +37,8 @@ its own, as outside a stencil. Leaning rows keep their numbers bit for bit (the 
 them) and report the centre's error estimate.
 
 Whatever the split of a batch over workers, each part is simulated with the centre as its first row
-(``tuner.effects.problem.EffectProblem.simulate``), so a row leans on the same centre under any
-number of workers. Outside the context (every call but a Jacobian's) nothing changes.
+(``tuner.effects.problem.EffectProblem.simulate``), and both contexts are carried into the workers'
+threads, so a row is verified (or not) the same way under any number of workers.
 """
 from __future__ import annotations
 
@@ -39,7 +53,26 @@ STENCIL_REL = 0.05
 STENCIL_RATE_REL = 0.10
 STENCIL_RMS = CONTRACT_RMS
 
+SCREENING = ("screening: run at the caller's step (refined where the static rate estimate asks), not verified "
+             "by step halving; a search's value, never returned")
+
 _SHARED = contextvars.ContextVar("tuner_stencil_shared", default=False)
+_SCREEN = contextvars.ContextVar("tuner_screening", default=False)
+
+
+@contextlib.contextmanager
+def screening(on: bool = True):
+    """Within: ``simulate()`` runs without the step-halving check (see the module)."""
+    token = _SCREEN.set(bool(on))
+    try:
+        yield
+    finally:
+        _SCREEN.reset(token)
+
+
+def screened() -> bool:
+    """Whether the calling thread is inside ``screening()``."""
+    return _SCREEN.get()
 
 
 @contextlib.contextmanager

@@ -11,18 +11,25 @@ n + 1 points of it in ONE batched call of ``residuals``: the simulator's strengt
 * False: the residual alone, and the n + 1 points only when scipy asks for the Jacobian (no wasted
   difference points for rejected steps).
 
-With ``shared_verification=True`` a batch of n + 1 points is simulated inside
-``tuner.simulation.stencil.shared_verification()``: the difference points lean on their centre's step
-verification where they may (that module says when), which takes two of the three runs a verified
-simulation costs off all but one point. Only for residuals that simulate every part of a batch split
-over workers with the centre first (``tuner.effects.problem.EffectProblem``), so that a row leans on
-the same centre under any number of workers.
+``verification`` chooses which simulated points are verified by step halving on their own
+(``tuner.simulation.verification``):
+
+* "every point" (default): all of them;
+* "centres": a batch of n + 1 points is simulated inside ``shared_verification()`` (the difference
+  points lean on their centre's verification where they may), a lone trial point inside
+  ``screening()`` (not verified: if accepted it is the next Jacobian's centre, verified there), and
+  ``final(u)`` evaluates the answer verified. Only for residuals that simulate every part of a batch
+  split over workers with the centre first and carry the contexts into the workers' threads
+  (``tuner.effects.problem.EffectProblem``), so that a point is verified the same way under any
+  number of workers.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from ..simulation.stencil import shared_verification
+from ..simulation.verification import screening, shared_verification
+
+VERIFICATION = ("every point", "centres")
 
 
 def _jacobian(R, steps, layout):
@@ -42,19 +49,22 @@ class BatchedLeastSquares:
     ``on_batch(U, R)`` is called after every batch and may raise ``StopLeastSquares``."""
 
     def __init__(self, residuals, n: int, *, diff_step: float, jacobian_with_residual: bool, on_batch=None,
-                 jacobian_layout: str = "F", shared_verification: bool = False):
+                 jacobian_layout: str = "F", verification: str = "every point"):
         if jacobian_layout not in ("C", "F"):
             raise ValueError(f"jacobian_layout must be 'C' or 'F', got {jacobian_layout!r}")
+        if verification not in VERIFICATION:
+            raise ValueError(f"verification must be one of {VERIFICATION}, got {verification!r}")
         self.jacobian_layout = jacobian_layout
         self.residuals, self.n = residuals, n
         self.diff_step, self.jacobian_with_residual = diff_step, jacobian_with_residual
         self.on_batch = on_batch
-        self.shared_verification = shared_verification
+        self.centres_only = verification == "centres"
         self._cache = {}
         self.best = None                  # (sum of squares, u) of the best residual point seen
 
-    def _batch(self, U, stencil: bool = False):
-        with shared_verification(stencil and self.shared_verification):
+    def _batch(self, U, stencil: bool = False, verified: bool = False):
+        lone = self.centres_only and not stencil and not verified
+        with shared_verification(stencil and self.centres_only), screening(lone):
             R = self.residuals(U)
         cost = float(R[0] @ R[0])
         if self.best is None or cost < self.best[0]:
@@ -91,6 +101,14 @@ class BatchedLeastSquares:
             self._cache.clear()
             self._cache[key] = (R[0], _jacobian(R, steps, self.jacobian_layout))
         return self._cache[key][1]
+
+    def final(self, u):
+        """The residual vector at ``u`` simulated verified (every point of its batch checked), cached
+        for ``fun(u)``: a fit's answer, whatever screened values led there."""
+        R = self._batch(np.asarray(u, dtype=float)[None], verified=True)
+        self._cache.clear()
+        self._cache[u.tobytes()] = (R[0], None)
+        return R[0]
 
     def solve(self, u0, *, max_nfev: int, x_scale, ftol: float, xtol: float, gtol: float = 1e-8):
         """(u, success, message, stopped): the trf answer in [0, 1]^n, or the best point seen when

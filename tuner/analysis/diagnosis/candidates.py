@@ -8,6 +8,7 @@ from dataclasses import replace
 import numpy as np
 
 from ...effects.problem import EffectProblem, fit
+from ...simulation.verification import screening
 from ...parallel import single_blas_thread
 from .options import DiagnosisOptions
 from .report import CandidateResult
@@ -48,7 +49,8 @@ def fit_candidate(base, effect, train, holdout, baseline_fit, seed_key, seed, op
     if shape.any():             # the second half of the scan searches the simpler form (EffectParameter.shape)
         scan[1 + opt.n_scan // 2:, shape] = problem.x0[nb:][shape]
     X = np.hstack([np.repeat(baseline_fit.x[None, :], len(scan), axis=0), scan])
-    ev = problem.evaluate(X)
+    with screening():            # the scan only picks the polishes' starts (tuner.simulation.verification)
+        ev = problem.evaluate(X)
     n_starts = opt.n_starts if added is None else opt.rung_starts
     order = [i for i in np.argsort(ev.F, kind="stable") if np.isfinite(ev.F[i])][:n_starts]
     best = fit(problem, seed=seed, starts=[X[i] for i in order] or [X[0]], tol=opt.fit_tol)
