@@ -29,10 +29,12 @@ always, and lets a row *lean* on it, unverified itself, only when all of these h
   output): a point whose answer moved further has left the centre's neighbourhood.
 
 Why that keeps the contract: the error e of a row is the centre's e_c plus the change of the error
-over the step, and the change is the integration error *of the increment*: about e_c / y times an
-increment of at most STENCIL_RMS, so below 0.6 CONTRACT_RMS + 0.6 x 0.5 % of CONTRACT_RMS for a
-centre that passed (tests/test_stencil_verification measures the leaning rows' true error on random
-legal seat and effect sets against a converged run). A row that fails any condition is verified on
+over the step, which is the integration error *of the increment*: about e_c / y (at most 0.6
+CONTRACT_RMS for a centre that passed) times an increment of at most STENCIL_RMS, so e stays below
+(0.6 + 0.003) CONTRACT_RMS where the error is smooth in the coefficients. At a kink (friction's
+switch, a stop's contact) it need not be: hence the bound on the row's own answer, and
+tests/test_shared_verification measures the leaning rows' true error against DOP853 on random legal
+seat and effect sets (end stops, hysteresis, a frame mode). A row that fails any condition is verified on
 its own, as outside a stencil. Leaning rows keep their numbers bit for bit (the check only reads
 them) and report the centre's error estimate.
 
