@@ -148,7 +148,32 @@ rung, which stood for the LuGre friction, no longer passes), so its friction is 
 hysteresis stood in for it. 9107's cantilever frame leaves 89.9 noise floors where it left 97.4.
 The timing case took 57.6 s (first use 139 s) against 13.1 s: the verification costs about twice
 the simulation again, and the fits simulate most of the time; the run 14 min. The 60 s target
-holds by 2.4 s. These are the published results.
+holds by 2.4 s. Those were the published results until the run of issue 31 below. Then (2026-12-24,
+issue 31) the ladder took the largest single gain at each step with a backward pass and reported
+ambiguity between candidates at one place, the noise floor came from the baseline and the verdict's
+own set and from what repeats between segments and records, and every entry was read by place and
+shape; the form-free shapes are candidates only with ``--candidates shapes|both``
+(``results/diagnosis_independent_both.*``, run once at cc6833d). Then the simulation got cheaper
+without moving a verified number: a Jacobian's difference points lean on their centre's step
+verification, a search's screening (a candidate's scan of starts, a fit's lone trial points) runs
+unverified while every kept point and every fit's answer is verified, and a kernel evaluates its
+outputs once per sample (compiling in 55-70 % of the time). No rule and no seed changed on these
+cases for it; the code had been frozen and the held-out forms run (``diagnose_heldout.py``) before
+this run. Run here (at 14db253): compound sets named exactly 5/10 (7/10 before issue 31): 9205's
+time skew gave way to stiction as the third rung (as in the both-candidates run at cc6833d), and
+9209's base drift is missed, its rung gaining 0.94 noise floors where it must gain 1, which the code
+before the speed changes (2a341bf) gives too: the new floor takes most of a slow drift for noise.
+Other-form singles 11/11 (10/11: the LuGre single 9108 is now hysteresis alone, acceptable); no
+false none; proposed tests 2/2. The 001 null case 9401 now says unexplained where it said none: its
+baseline gap is 2.96 noise floors (1.54 with the old floor), beyond the 2x the verdict allows, and
+no candidate gains a floor (stiction 0.69); the seat_linear null case stays none. The timing case
+took 39.2 s with its kernels compiled (47.6 s the same afternoon with the code before the speed
+changes, 51.9 s with the leaning alone), against issue 31's 30 s: the fits simulate 35 of the 39 s
+(baseline 2.8, one-candidate fits 11.8, rung 2 10.2, rung 3 13.3 s; the kernels, not Python, take about
+80 % of that, profiled), so the next factor must come from fewer or shorter simulations, which moves
+verdicts; and 127.5 s the first time (139 s before), against 30 s: about 88 s of it compiles the
+kernels of the sets tried (numba inlines each set's equations into its own kernel, 3-5 s each, one at
+a time under numba's compile lock). These are the published results.
 
     python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (7-15 minutes on 2 cores)
 """
