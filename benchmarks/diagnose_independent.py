@@ -25,7 +25,8 @@ truth element covered by one name from its acceptable set, no other name), ``tru
 no truth element allows.
 
 Fails (a FAIL line) when: fewer than 85 % of the compound cases are named exactly; any case with a
-baseline gap of 3x the noise floor or more gets ``none``; fewer than 7/8 of the other-form singles
+baseline gap of 3x the noise floor or more gets ``none``; a null case gets anything but ``none``
+(a finding where the truth has none; checked since issue 31's run); fewer than 7/8 of the other-form singles
 are acceptable or ambiguous with the truth among the names; fewer than 80 % of the proposed tests
 for ambiguous verdicts separate the pair when run on the truth; the timing case takes more than 30 s
 once its kernels are compiled, or more than 30 s the first time, with an empty kernel cache (issue 31's
@@ -388,6 +389,8 @@ def checks(results, timing) -> list:
     exact = sum(r["exact"] for r in comp)
     other = sum(r["acceptable"] or (r["ambiguous"] and r["truth_among_ambiguous"]) for r in singles)
     false_none = [r["case"] for r in results if r["verdict"] == "none" and r["gap_over_noise"] >= NONE_GAP_RATIO]
+    null = [r for r in results if r["group"] == "null"]
+    false_finding = [r["case"] for r in null if r["verdict"] != "none"]
     amb = [r for r in results if r["ambiguous"] and r["proposal"] is not None]
     sep = sum(r["proposal"]["separated"] for r in amb)
     n_comp, n_single = max(len(comp), 1), max(len(singles), 1)
@@ -395,6 +398,9 @@ def checks(results, timing) -> list:
                         100 * exact / n_comp, "%", exact >= TARGET_COMPOUND_EXACT * len(comp)),
            common.check(f"no `none` where the baseline gap is >= {NONE_GAP_RATIO:g}x the noise floor"
                         + (f" ({', '.join(false_none)})" if false_none else ""), len(false_none), "cases", not false_none),
+           common.check(f"the null cases (no effect in the truth) end `none` ({len(null) - len(false_finding)}/{len(null)}"
+                        + (f"; not: {', '.join(false_finding)}" if false_finding else "") + ")",
+                        len(false_finding), "cases", not false_finding),
            common.check(f"other-form singles named (acceptable, or ambiguous with the truth among the names) >= 7/8 "
                         f"({other}/{len(singles)})", 100 * other / n_single, "%", other >= TARGET_OTHER_FORMS * len(singles)),
            common.check(f"proposed tests separate >= {100 * TARGET_PROPOSALS:.0f} % of the ambiguous pairs when run on the "
