@@ -63,13 +63,17 @@ _SCREEN = contextvars.ContextVar("tuner_screening", default=False)
 
 
 @contextlib.contextmanager
-def screening(on: bool = True):
-    """Within: ``simulate()`` runs without the step-halving check (see the module)."""
-    token = _SCREEN.set(bool(on))
+def _within(var: contextvars.ContextVar, on: bool):
+    token = var.set(bool(on))
     try:
         yield
     finally:
-        _SCREEN.reset(token)
+        var.reset(token)
+
+
+def screening(on: bool = True):
+    """Within: ``simulate()`` runs without the step-halving check (see the module)."""
+    return _within(_SCREEN, on)
 
 
 def screened() -> bool:
@@ -77,14 +81,9 @@ def screened() -> bool:
     return _SCREEN.get()
 
 
-@contextlib.contextmanager
 def shared_verification(on: bool = True):
     """Within: ``simulate()`` treats each call's first row as a stencil's centre (see the module)."""
-    token = _SHARED.set(bool(on))
-    try:
-        yield
-    finally:
-        _SHARED.reset(token)
+    return _within(_SHARED, on)
 
 
 def active() -> bool:
