@@ -50,3 +50,14 @@ def bundled_base_acc(name: str, duration_s: float):
     rec = load_recording(path)
     assert abs(rec.fs_hz - FS_HZ) < 1e-6 * FS_HZ, f"{path}: expected {FS_HZ} Hz, found {rec.fs_hz}"
     return rec.base_acc[: int(round(duration_s * FS_HZ))]
+
+
+def holdout_road_records(duration_s: float, seed: int) -> dict:
+    """Cab-floor accelerations [m/s^2] at FS_HZ of tuner's road chain, the truths' holdout roads:
+    ``duration_s`` of highway (65 km/h) and gravel (60 km/h), each from a generator of ``seed``."""
+    from tuner.datasets import field
+    out = {}
+    for name, level in (("highway_65kmh", 1.2e-5), ("gravel_60kmh", 2.0e-4)):
+        c = field.CONDITIONS_BY_NAME[name]
+        out[name] = field.make_base_acc(c.road, c.speed_kmh, duration_s, FS_HZ, level, np.random.default_rng(seed))
+    return out

@@ -8,6 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from helpers import holdout_road_records
+
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 
 from truths import forms as forms_mod                      # noqa: E402
@@ -35,12 +37,7 @@ def registered():
 
 @pytest.fixture(scope="module")
 def records():
-    from tuner.datasets import field
-    out = {}
-    for name, level in (("highway_65kmh", 1.2e-5), ("gravel_60kmh", 2.0e-4)):
-        c = field.CONDITIONS_BY_NAME[name]
-        out[name] = field.make_base_acc(c.road, c.speed_kmh, 3.0, FS, level, np.random.default_rng(3))
-    return out
+    return holdout_road_records(3.0, 3)
 
 
 def test_forms_are_new_and_labelled():

@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
+from helpers import holdout_road_records
+
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 
 from truths import faults as tf                                   # noqa: E402
@@ -33,12 +35,7 @@ def table3():
 @pytest.fixture(scope="module")
 def records():
     """Cab-floor accelerations [m/s^2] of tuner's road chain: 4 s of highway (65 km/h) and gravel (60 km/h)."""
-    from tuner.datasets import field
-    out = {}
-    for name, level in (("highway_65kmh", 1.2e-5), ("gravel_60kmh", 2.0e-4)):
-        c = field.CONDITIONS_BY_NAME[name]
-        out[name] = field.make_base_acc(c.road, c.speed_kmh, 4.0, FS, level, np.random.default_rng(7))
-    return out
+    return holdout_road_records(4.0, 7)
 
 
 # --- (a) two independent codes agree -----------------------------------------------------------
