@@ -531,10 +531,14 @@ def _metrics(args):
     print(f"weighting: {args.weighting}; accelerations in m/s^2, VDV/eVDV in m/s^1.75, crest and SEAT in -")
     print(f"{'file':28} {'signal':8} " + " ".join(f"{k:>8}" for k in keys) + f" {'SEAT':>7}")
     for path in args.files:
-        rec = load_recording(path, require=("base_acc", "seat_acc"), min_duration_s=1.0, recording_map=args.map)
+        rec = load_recording(path, require=("base_acc", "seat_acc"), min_duration_s=1.0, recording_map=args.map,
+                             channels="any")
         refuse_unphysical_recording(rec)
         _say_read_as([rec])
         entry = {"path": str(path), "fs_hz": rec.fs_hz, "duration_s": rec.duration_s, "read_as": rec.read_as}
+        if rec.channels:
+            files.append(_channel_metrics(path, rec, entry, args.weighting, keys))
+            continue
         for sig in ("seat_acc", "base_acc"):
             m = record_metrics(getattr(rec, sig), rec.fs_hz, weighting=args.weighting)
             entry[sig] = {k: float(m[k]) for k in keys}
@@ -547,6 +551,29 @@ def _metrics(args):
         atomic_write_text(args.json, json.dumps({"weighting": args.weighting, "files": files}, indent=2))
         print(f"wrote {args.json}")
     return 0
+
+
+def _channel_metrics(path, rec, entry, weighting, keys) -> dict:
+    """``entry`` with one metrics entry per acceleration channel of a file without seat/base roles.
+
+    The weighting is AC by nature, and a DC offset (gravity on a vertical channel) would ring through its
+    0.4 Hz high-pass for seconds: each channel's mean is removed before every metric (peak and RMS too)
+    and said in ``entry["mean_removed_m_s2"]``; a record with roles is evaluated as it always was."""
+    import numpy as np
+
+    from .signals.metrics import record_metrics
+    entry["channels"] = list(rec.channels)
+    entry["mean_removed_m_s2"] = {}
+    for name, x in rec.channels.items():
+        mean = float(np.mean(x))
+        m = record_metrics(x - mean, rec.fs_hz, weighting=weighting)
+        entry[name] = {k: float(m[k]) for k in keys}
+        entry["mean_removed_m_s2"][name] = mean
+        vals = " ".join(f"{entry[name][k]:8.4f}" for k in keys)
+        print(f"{Path(path).name[:28]:28} {name[:8]:8} {vals}")
+    print(f"{Path(path).name}: no seat/base roles; each channel's mean removed before its metrics ("
+          + ", ".join(f"{n} {v:.4g} m/s^2" for n, v in entry["mean_removed_m_s2"].items()) + ")", file=sys.stderr)
+    return entry
 
 
 def _transmissibility(args):

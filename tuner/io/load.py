@@ -14,6 +14,12 @@ name           unit     meaning
 ``time`` (or a sampling rate) and ``base_acc`` are always required; ``require=`` may add
 ``seat_acc`` and ``travel``.
 
+Any channels (``channels="any"``, what ``tuner metrics`` asks for): a file with neither ``base_acc``
+nor ``seat_acc`` is read with every other channel as an acceleration under its own name (its bare
+name: ``acc [g]`` is ``acc``), in ``Recording.channels`` [m/s²]; units as for the signals (header,
+units row, ``[units] NAME`` in a map). Only ``time`` (or a rate) is then required. A file with either
+role is read exactly as with ``channels="roles"`` (the default, what every analysis uses).
+
 Formats (one reader each in :mod:`tuner.io.formats`): delimited text ``.csv .tsv .txt .dat``
 (pandas; ``,`` ``;`` tab ``|`` delimiters and decimal commas; metadata lines before the header),
 MATLAB ``.mat`` v4-v7 (scipy) and v7.3 (h5py), HDF5 ``.h5 .hdf5``, NI ``.tdms`` (npTDMS, waveform
@@ -55,7 +61,7 @@ import numpy as np
 
 from ..errors import RecordingError
 from .formats import EXTENSIONS, reader_for
-from .maps import NO_MAP, as_map
+from .maps import NO_MAP, as_map, other_channel_keys, refuse_channel_key
 from .plausible import STANDARD_GRAVITY, ambiguous_level, check_time_unit, check_units as _check_units
 from .recording import Recording
 from .units import SI_UNITS, UnitProblem, si_factor, split_header_unit, time_unit_in_name
@@ -66,6 +72,8 @@ __all__ = ["load_recording", "load_recordings", "KNOWN_SIGNALS", "UNITS", "TIME_
 KNOWN_SIGNALS = ("time", "base_acc", "seat_acc", "travel")
 UNITS = dict(SI_UNITS)
 ALWAYS_REQUIRED = ("time", "base_acc")
+ROLES = ("base_acc", "seat_acc")
+CHANNEL_MODES = ("roles", "any")
 TIME_JITTER_TOL = 1e-3
 # A time column whose values cannot resolve its own step to CLOCK_STEP_RTOL is a clock (UNIX epoch
 # seconds: float64 holds 1.7e9 s to 2.4e-7 s, so 200 Hz reads as 199.995 Hz). Its rate is the
@@ -81,7 +89,7 @@ _COLUMNS_HELP = ", ".join(f"{n} [{u}]" for n, u in UNITS.items())
 
 def load_recording(path, *, require=("base_acc",), min_duration_s: float | None = None,
                    min_fs_hz: float | None = None, check_units: bool = True,
-                   recording_map=None) -> Recording:
+                   recording_map=None, channels: str = "roles") -> Recording:
     """Read one recording and check it; see the module docstring.
 
     require:        signals that must be present besides ``time`` and ``base_acc``
@@ -90,11 +98,16 @@ def load_recording(path, *, require=("base_acc",), min_duration_s: float | None 
     min_fs_hz:      refuse sampling rates below this [Hz] (e.g. what a weighting needs).
     check_units:    refuse signals whose values look like another unit than the one assumed.
     recording_map:  a map file path or :class:`~tuner.io.maps.RecordingMap` (channels, units, dialect).
+    channels:       "roles" (base_acc required) or "any": a file without base_acc and seat_acc gives its
+                    other channels as accelerations in ``Recording.channels``; ``require`` then asks
+                    only for time (see the module docstring).
 
     Raises ``RecordingError`` (a ``ValueError``) for a file or map that cannot be used as it is,
     and ``TypeError``/``ValueError`` for bad arguments.
     """
     required = _required_names(require)
+    if channels not in CHANNEL_MODES:
+        raise ValueError(f"channels must be one of {CHANNEL_MODES}, got {channels!r}")
     min_duration_s = _optional_positive("min_duration_s", min_duration_s)
     min_fs_hz = _optional_positive("min_fs_hz", min_fs_hz)
     if not isinstance(path, (str, os.PathLike)):
@@ -104,7 +117,13 @@ def load_recording(path, *, require=("base_acc",), min_duration_s: float | None 
         required = tuple(n for n in required if n != "time")
     source = str(path)
     own = [n for n in KNOWN_SIGNALS if n not in rmap.files and not (n == "time" and rmap.fs_hz is not None)]
-    parts = _by_rate(_read_part(Path(path), source, rmap, own, tuple(n for n in required if n in own), main=True))
+    any_channels = channels == "any" and not any(n in rmap.files for n in ROLES)
+    main_part = _read_part(Path(path), source, rmap, own, tuple(n for n in required if n in own), main=True,
+                           any_channels=any_channels)
+    if not main_part.get("others"):
+        for section, name in other_channel_keys(rmap):     # a map for roles names only tuner's signals
+            refuse_channel_key(rmap.source, section, name)
+    parts = _by_rate(main_part)
     for name, extra in rmap.files.items():
         parts += _by_rate(_read_part(Path(extra), extra, rmap, [name, "time"], (name,), main=False))
     return _assemble(parts, source, rmap, min_duration_s, min_fs_hz, check_units)
@@ -189,8 +208,9 @@ def _open(file: Path, source: str):
     return reader
 
 
-def _read_part(file: Path, source: str, rmap, signals, required, main: bool) -> dict:
-    """Read the ``signals`` one file holds: raw values converted to SI, and how they were found."""
+def _read_part(file: Path, source: str, rmap, signals, required, main: bool, any_channels: bool = False) -> dict:
+    """Read the ``signals`` one file holds: raw values converted to SI, and how they were found.
+    With ``any_channels`` and no role in the file, also every other channel (``part["others"]``)."""
     try:
         reader = _open(file, source)
         wanted = {n: rmap.columns[n] for n in signals if n in rmap.columns}
@@ -200,13 +220,61 @@ def _read_part(file: Path, source: str, rmap, signals, required, main: bool) -> 
     except OSError as err:
         raise RecordingError(f"cannot be read: {err.strerror or err}.", source=source,
                              fix="check the file's permissions and that it is not locked.") from err
-    found = _find_channels(table, rmap, signals, required if main else (), source, file_has_time=main)
+    others = []
+    if any_channels:
+        with warnings.catch_warnings():     # "ignored - did you mean": said by the roles pass, or untrue
+            warnings.simplefilter("ignore")
+            found = _find_channels(table, rmap, signals, tuple(n for n in required if n not in ROLES), source,
+                                   file_has_time=main)
+        used = {label for label, _, _ in found.values()}
+        unknown = [n for n in (table.top_level if table.top_level is not None else table.names) if n not in used]
+        if any(n in found or _suggest(n, unknown) is not None for n in ROLES):
+            # a file with roles, or with a misspelt one ('seat_ac'), is read (or refused) as it always was
+            found = _find_channels(table, rmap, signals, required, source, file_has_time=main)
+        else:
+            extra = _other_channels(table, rmap, found, source)
+            others = list(extra)
+            found.update(extra)
+    else:
+        found = _find_channels(table, rmap, signals, required if main else (), source, file_has_time=main)
     values, how = {}, {}
     for name, (label, unit, origin) in found.items():
         raw = table.load(label)
         values[name], how[name] = _to_si(raw, name, label, unit, origin, rmap, table, source)
     return {"source": source, "table": table, "values": values, "how": how, "labels":
-            {n: found[n][0] for n in found}, "main": main}
+            {n: found[n][0] for n in found}, "main": main, "others": others}
+
+
+def _other_channels(table, rmap, found, source) -> dict:
+    """{name: (label, unit, origin)} of every channel not taken by a signal, each an acceleration under
+    its bare name; a map's [units]/[scale]/[offset] key must name one of them."""
+    used = {label for label, _, _ in found.values()} | set(rmap.columns.values())
+    out = {}
+    for label in (table.top_level if table.top_level is not None else table.names):
+        if not label or label in used:
+            continue
+        name = split_header_unit(label)[0].strip() or label
+        if name in KNOWN_SIGNALS or split_header_unit(label.rsplit("/", 1)[-1])[0] in KNOWN_SIGNALS:
+            continue                    # e.g. a time column beside a map's fs_hz: never an acceleration
+        if name in out:
+            name = label
+        out[name] = _channel(label, name, rmap, table)
+    if not out:
+        listing = ", ".join(repr(n) for n in table.names if n) or "(none)"
+        raise RecordingError(f"no acceleration {table.kind}: found {listing}.", source=source,
+                             where=table.places.header,
+                             fix=f"add a {table.kind} of accelerations (any name, e.g. 'z [m/s^2]').")
+    for section, name in other_channel_keys(rmap):
+        if name not in out:
+            close = difflib.get_close_matches(name, list(out), n=1)
+            raise RecordingError(f"{name!r} names no {table.kind} of {source} (found "
+                                 f"{', '.join(repr(n) for n in out)})." + (f" Did you mean {close[0]!r}?" if close else ""),
+                                 source=rmap.source, where=f"key {section}.{name}",
+                                 fix=f"write the {table.kind}'s name as in the file (without its unit).")
+    key = "ignored_columns" if table.kind == "column" else "ignored_variables"
+    taken = {label for label, _, _ in out.values()}
+    table.meta[key] = [n for n in table.meta.get(key, []) if n not in taken]
+    return out
 
 
 def _by_rate(part) -> list[dict]:
@@ -350,7 +418,7 @@ def _suggest(missing: str, unknown: list[str]) -> str | None:
 
 def _to_si(raw, name, label, unit, origin, rmap, table, source):
     """SI values, leaving the array untouched (bit for bit) when nothing is to be converted."""
-    how = {"channel": label, "unit": unit or UNITS[name], "unit_from": origin}
+    how = {"channel": label, "unit": unit or UNITS.get(name, UNITS["base_acc"]), "unit_from": origin}
     x = raw
     scale, offset = rmap.scale.get(name), rmap.offset.get(name)
     if scale is not None and scale != 1.0:
@@ -361,7 +429,7 @@ def _to_si(raw, name, label, unit, origin, rmap, table, source):
         how["offset"] = offset
     if unit is not None:
         try:
-            factor = si_factor(unit, name)
+            factor = si_factor(unit, name if name in UNITS else "base_acc")    # another channel: an acceleration
         except UnitProblem as err:
             key = f"key units.{name}" if name in rmap.units else table.places.unit(label)
             raise RecordingError(f"{err}.", source=rmap.source if name in rmap.units else source, where=key,
@@ -501,7 +569,8 @@ def _assemble(parts, source, rmap, min_duration_s, min_fs_hz, check_units) -> Re
                              fix=f"use a recording of {min_duration_s:g} s or more.")
     how = {name: h for p in parts for name, h in p["how"].items() if name in signals or name == "time"}
     labels = {name: p["labels"][name] for p in parts for name in p["labels"]}
-    for name in ("base_acc", "seat_acc"):
+    others = [n for p in parts for n in p.get("others", ()) if n in signals]
+    for name in ("base_acc", "seat_acc", *others):
         x = signals.get(name)
         if x is not None and x.size and float(np.max(x)) == float(np.min(x)):
             owner = next(p for p in parts if name in p["values"])
@@ -530,7 +599,10 @@ def _assemble(parts, source, rmap, min_duration_s, min_fs_hz, check_units) -> Re
     origin = next((p["time_origin_s"] for p in parts if "time_origin_s" in p), None)
     if origin is not None:
         read_as["time_origin_s"] = origin
+    if others:
+        read_as["acceleration_channels"] = others
     meta = {"format": Path(source).suffix.lower().lstrip("."), **main["table"].meta}
     read_as["format"] = meta["format"]
-    return Recording(time=time, base_acc=signals["base_acc"], seat_acc=signals.get("seat_acc"),
-                     travel=signals.get("travel"), source=source, meta=meta, read_as=read_as)
+    return Recording(time=time, base_acc=signals.get("base_acc"), seat_acc=signals.get("seat_acc"),
+                     travel=signals.get("travel"), source=source, meta=meta, read_as=read_as,
+                     channels={n: signals[n] for n in others})

@@ -11,6 +11,8 @@ Example (``problems/examples/rig_map.toml``)::
     time = "ms"
     base_acc = "g"
     seat_acc = "g"
+    # any other channel by its name (an acceleration), read by `tuner metrics` when the file has no
+    # base_acc/seat_acc: x = "g"; refused where tuner's signals are read
 
     [scale]              # optional: value = raw * scale + offset, in the recorded unit, then to SI
     travel = 1.0
@@ -41,10 +43,13 @@ from ..errors import RecordingError
 from .limits import check_rate, read_toml
 from .units import SI_UNITS, UnitProblem, si_factor
 
-__all__ = ["RecordingMap", "read_map", "as_map", "DELIMITERS", "map_files"]
+__all__ = ["RecordingMap", "read_map", "as_map", "DELIMITERS", "map_files", "other_channel_keys"]
 
 SIGNALS = tuple(SI_UNITS)
 SECTIONS = ("columns", "units", "scale", "offset", "files", "read")
+# [units], [scale] and [offset] may also name any other channel (tuner metrics on channels under their
+# own names, ``load_recording(channels="any")``); [columns] and [files] name tuner's signals only.
+CHANNEL_SECTIONS = ("units", "scale", "offset")
 READ_KEYS = ("delimiter", "decimal", "encoding", "fs_hz", "resample_hz")
 DELIMITERS = {",": ",", ";": ";", "tab": "\t", "\t": "\t", "|": "|", "whitespace": r"\s+"}
 
@@ -114,17 +119,20 @@ def read_map(path) -> RecordingMap:
         if not isinstance(value, dict):
             _fail(source, key, f"must be a table, got {type(value).__name__}.", f"write it as [{key}].")
     tables = {s: data.get(s, {}) for s in SECTIONS}
-    for section in ("columns", "units", "scale", "offset", "files"):
+    for section in ("columns", "files"):
         for name in tables[section]:
             if name not in SIGNALS:
-                _fail(source, f"{section}.{name}", f"{name!r} is not a tuner signal.",
-                      f"{_suggest(name, SIGNALS)}use one of {', '.join(SIGNALS)}.")
+                refuse_channel_key(source, section, name)
+    for section in CHANNEL_SECTIONS:     # any channel's name: judged against the file when it is read
+        for name in tables[section]:
+            if name not in SIGNALS and _suggest(name, SIGNALS):
+                refuse_channel_key(source, section, name)       # 'seat_ac' is a typo, not a channel
     columns = {n: _text(source, f"columns.{n}", v) for n, v in tables["columns"].items()}
     units = {}
     for name, value in tables["units"].items():
         unit = _text(source, f"units.{name}", value)
         try:
-            si_factor(unit, name)
+            si_factor(unit, name if name in SIGNALS else "base_acc")    # another channel is an acceleration
         except UnitProblem as err:
             _fail(source, f"units.{name}", str(err) + ".",
                   f"write the unit as recorded, e.g. {name} = \"{'ms' if name == 'time' else 'g' if 'acc' in name else 'mm'}\".")
@@ -172,6 +180,17 @@ def read_map(path) -> RecordingMap:
     return RecordingMap(source=source, columns=columns, units=units, scale=scale, offset=offset, files=files,
                         delimiter=None if delimiter is None else DELIMITERS[delimiter], decimal=decimal,
                         encoding=encoding, fs_hz=fs_hz, resample_hz=resample_hz)
+
+
+def refuse_channel_key(source, section, name):
+    """The refusal of a key that names no tuner signal (where only signals are read)."""
+    _fail(source, f"{section}.{name}", f"{name!r} is not a tuner signal.",
+          f"{_suggest(name, SIGNALS)}use one of {', '.join(SIGNALS)}.")
+
+
+def other_channel_keys(rmap) -> list:
+    """(section, name) of every [units]/[scale]/[offset] key that names a channel other than tuner's signals."""
+    return [(section, name) for section in CHANNEL_SECTIONS for name in getattr(rmap, section) if name not in SIGNALS]
 
 
 def _rate(source, key, value) -> float:

@@ -15,15 +15,19 @@ class Recording:
     format, map, channels (tuner name -> name in the file), units as recorded and where each
     unit came from, conversions applied, fs_hz and where the rate came from, resampling, notes
     on how the file was read (a clock's rate rounded) and warnings (a unit read as SI on a guess).
-    Empty for recordings made in memory."""
+    Empty for recordings made in memory.
+
+    ``channels``: {name: acceleration [m/s^2]} of a file read with ``channels="any"`` that has no
+    base_acc/seat_acc (then ``base_acc`` is None); empty otherwise."""
 
     time: np.ndarray
-    base_acc: np.ndarray
+    base_acc: np.ndarray | None
     seat_acc: np.ndarray | None = None
     travel: np.ndarray | None = None
     source: str = "<memory>"
     meta: dict = field(default_factory=dict, compare=False)
     read_as: dict = field(default_factory=dict, compare=False)
+    channels: dict = field(default_factory=dict, compare=False)
 
     @property
     def dt_s(self) -> float:
@@ -57,8 +61,9 @@ class Recording:
         """The samples with start_s <= t < stop_s (time keeps its original origin)."""
         sel = (self.time >= start_s) & (self.time < stop_s)
         pick = (lambda a: None if a is None else a[sel])
-        return Recording(self.time[sel], self.base_acc[sel], pick(self.seat_acc), pick(self.travel),
-                         self.source, dict(self.meta), dict(self.read_as))
+        return Recording(self.time[sel], pick(self.base_acc), pick(self.seat_acc), pick(self.travel),
+                         self.source, dict(self.meta), dict(self.read_as),
+                         {n: x[sel] for n, x in self.channels.items()})
 
     def describe(self) -> str:
         """One line: how this recording was read (channels, units, conversions, rate)."""

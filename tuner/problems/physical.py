@@ -125,9 +125,10 @@ def refuse_unphysical_recording(rec) -> None:
     import numpy as np
 
     from ..errors import RecordingError
+    others = tuple((n, MAX_ACCELERATION_M_S2, "m/s^2") for n in getattr(rec, "channels", {}))
     for name, limit, unit in (("base_acc", MAX_ACCELERATION_M_S2, "m/s^2"), ("seat_acc", MAX_ACCELERATION_M_S2, "m/s^2"),
-                              ("travel", MAX_TRAVEL_M, "m")):
-        values = getattr(rec, name, None)
+                              ("travel", MAX_TRAVEL_M, "m"), *others):
+        values = getattr(rec, name, None) if name in ("base_acc", "seat_acc", "travel") else rec.channels[name]
         if values is None:
             continue
         values = np.asarray(values, dtype=float)
