@@ -208,3 +208,14 @@ def test_cli_refuses_a_bad_units_row_with_one_message(tmp_path):
         f"{k / 200!r};{0.1 * (-1) ** k!r};{0.2 * (-1) ** k!r}\n" for k in range(2000)))
     code, _, err = run(["metrics", path, "--json", tmp_path / "m.json"])
     assert_refused(code, err, path, "line 2, column 'base_acc'", "Fix:")
+
+
+@pytest.mark.parametrize("fs", [500.0, 200.0, 1024.0, 2000.0])
+def test_a_rate_given_in_a_map_is_reported_exactly(tmp_path, fs):
+    """A rate instead of a time column makes time index / fs: the reported rate is the map's, not the
+    median of the made steps (499.99999999999955 Hz before)."""
+    x = np.random.default_rng(4).normal(size=(3000, 2))
+    (tmp_path / "r.csv").write_text("base_acc,seat_acc\n" + "\n".join(f"{float(a)!r},{float(b)!r}" for a, b in x))
+    (tmp_path / "m.toml").write_text(f"[read]\nfs_hz = {fs!r}\n")
+    rec = load_recording(tmp_path / "r.csv", recording_map=tmp_path / "m.toml")
+    assert rec.read_as["fs_hz"] == fs and rec.fs_hz == fs

@@ -556,7 +556,9 @@ def _assemble(parts, source, rmap, min_duration_s, min_fs_hz, check_units) -> Re
     time = signals.pop("time")
     main = parts[0]
     n = time.size
-    rebuilt = resampling or any("time_origin_s" in p for p in parts)    # time made as index / fs: exact step
+    # time made as index / fs (resampled, a clock re-based, or a rate instead of a time column): its first
+    # step is the rate itself; the median of its steps is 1/fs only to a few ulps (500.0000000002771 Hz)
+    rebuilt = resampling or any("time_origin_s" in p or "time" not in p["values"] for p in parts)
     dt = float(time[1] - time[0]) if rebuilt else float(np.median(np.diff(time)))
     fs = 1.0 / dt
     if min_fs_hz is not None and fs < min_fs_hz:
