@@ -64,7 +64,7 @@ from .formats import EXTENSIONS, reader_for
 from .maps import NO_MAP, as_map, other_channel_keys, refuse_channel_key
 from .plausible import STANDARD_GRAVITY, ambiguous_level, check_time_unit, check_units as _check_units
 from .recording import Recording
-from .units import SI_UNITS, UnitProblem, si_factor, split_header_unit, time_unit_in_name
+from .units import SI_UNITS, UnitProblem, si_factor, si_unit, split_header_unit, time_unit_in_name
 
 __all__ = ["load_recording", "load_recordings", "KNOWN_SIGNALS", "UNITS", "TIME_JITTER_TOL",
            "STANDARD_GRAVITY"]
@@ -305,8 +305,8 @@ def _unit_of(label, name, rmap, table):
         return header_unit, "file header"
     if label in table.units:
         return table.units[label], "file"
-    if name == "time" and time_unit_in_name(label):
-        return time_unit_in_name(label), "column name"
+    if name == "time" and (named := time_unit_in_name(label)):
+        return named, "column name"
     return None, "SI assumed: no units in file or map"
 
 
@@ -418,7 +418,7 @@ def _suggest(missing: str, unknown: list[str]) -> str | None:
 
 def _to_si(raw, name, label, unit, origin, rmap, table, source):
     """SI values, leaving the array untouched (bit for bit) when nothing is to be converted."""
-    how = {"channel": label, "unit": unit or UNITS.get(name, UNITS["base_acc"]), "unit_from": origin}
+    how = {"channel": label, "unit": unit or si_unit(name), "unit_from": origin}
     x = raw
     scale, offset = rmap.scale.get(name), rmap.offset.get(name)
     if scale is not None and scale != 1.0:
@@ -429,7 +429,7 @@ def _to_si(raw, name, label, unit, origin, rmap, table, source):
         how["offset"] = offset
     if unit is not None:
         try:
-            factor = si_factor(unit, name if name in UNITS else "base_acc")    # another channel: an acceleration
+            factor = si_factor(unit, name)
         except UnitProblem as err:
             key = f"key units.{name}" if name in rmap.units else table.places.unit(label)
             raise RecordingError(f"{err}.", source=rmap.source if name in rmap.units else source, where=key,

@@ -132,7 +132,7 @@ def read_map(path) -> RecordingMap:
     for name, value in tables["units"].items():
         unit = _text(source, f"units.{name}", value)
         try:
-            si_factor(unit, name if name in SIGNALS else "base_acc")    # another channel is an acceleration
+            si_factor(unit, name)
         except UnitProblem as err:
             _fail(source, f"units.{name}", str(err) + ".",
                   f"write the unit as recorded, e.g. {name} = \"{'ms' if name == 'time' else 'g' if 'acc' in name else 'mm'}\".")

@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 from functools import lru_cache
 
-__all__ = ["SI_UNITS", "QUANTITIES", "split_header_unit", "si_factor", "UnitProblem", "units_row_unit",
+__all__ = ["SI_UNITS", "QUANTITIES", "split_header_unit", "si_unit", "si_factor", "UnitProblem", "units_row_unit",
            "time_unit_in_name"]
 
 SI_UNITS = {"time": "s", "base_acc": "m/s²", "seat_acc": "m/s²", "travel": "m"}
@@ -87,8 +87,15 @@ MAX_UNIT_CHARS = 64
 
 
 @lru_cache(maxsize=256)
+def si_unit(signal: str) -> str:
+    """The SI unit of ``signal``: a tuner signal's, or for any other channel (``tuner metrics`` on
+    channels under their own names) an acceleration's."""
+    return SI_UNITS.get(signal, SI_UNITS["base_acc"])
+
+
 def si_factor(unit: str, signal: str) -> float:
-    """value_SI = value * factor for ``unit`` of tuner signal ``signal`` (pint does the arithmetic).
+    """value_SI = value * factor for ``unit`` of ``signal`` (a tuner signal, or any other channel: an
+    acceleration, ``si_unit``); pint does the arithmetic.
 
     Raises UnitProblem for a unit pint does not know or one of another dimension.
     """
@@ -96,7 +103,7 @@ def si_factor(unit: str, signal: str) -> float:
 
     import tokenize
 
-    quantity = QUANTITIES[signal]
+    quantity = QUANTITIES.get(signal, QUANTITIES["base_acc"])
     if len(unit) > MAX_UNIT_CHARS:      # a damaged file's property, not a unit: pint would parse it all
         raise UnitProblem(f"unknown unit {unit[:40]!r}... ({len(unit)} characters); {quantity} units are e.g. "
                           f"{_EXAMPLES[quantity]}")
@@ -112,5 +119,5 @@ def si_factor(unit: str, signal: str) -> float:
     try:
         return float(q.to(_PINT_SI[quantity]).magnitude)
     except pint.errors.DimensionalityError:
-        raise UnitProblem(f"unit {unit!r} is {q.dimensionality}, not {quantity} ({SI_UNITS[signal]}); "
+        raise UnitProblem(f"unit {unit!r} is {q.dimensionality}, not {quantity} ({si_unit(signal)}); "
                           f"use e.g. {_EXAMPLES[quantity]}") from None

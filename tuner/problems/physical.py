@@ -125,10 +125,11 @@ def refuse_unphysical_recording(rec) -> None:
     import numpy as np
 
     from ..errors import RecordingError
-    others = tuple((n, MAX_ACCELERATION_M_S2, "m/s^2") for n in getattr(rec, "channels", {}))
-    for name, limit, unit in (("base_acc", MAX_ACCELERATION_M_S2, "m/s^2"), ("seat_acc", MAX_ACCELERATION_M_S2, "m/s^2"),
-                              ("travel", MAX_TRAVEL_M, "m"), *others):
-        values = getattr(rec, name, None) if name in ("base_acc", "seat_acc", "travel") else rec.channels[name]
+    checked = [("base_acc", getattr(rec, "base_acc", None), MAX_ACCELERATION_M_S2, "m/s^2"),
+               ("seat_acc", getattr(rec, "seat_acc", None), MAX_ACCELERATION_M_S2, "m/s^2"),
+               ("travel", getattr(rec, "travel", None), MAX_TRAVEL_M, "m")]
+    checked += [(n, x, MAX_ACCELERATION_M_S2, "m/s^2") for n, x in getattr(rec, "channels", {}).items()]
+    for name, values, limit, unit in checked:
         if values is None:
             continue
         values = np.asarray(values, dtype=float)
