@@ -311,15 +311,24 @@ def test_cushion_spring_rates_at_rest_and_past_the_knots():
         assert np.all(np.diff(g) > 0)
 
 
-def test_a_linear_cushion_is_payload_compliance(base_acc):
+def test_a_linear_cushion_is_payload_compliance_until_the_payload_lifts_off(base_acc):
+    """Below 1 g of the cushion's pull the linear cushion is payload_compliance's sandbags exactly; on
+    the gravel record at full strength the payload lifts off (the cushion cannot pull), which the
+    sandbags' spring does not."""
     full = seat_defaults()
-    ref = simulate_effect(get_effect("payload_compliance"), full, np.array([[0.6, 6.0, 0.25, 0.0]]), base_acc, 200.0)
     eff = SHAPE_EFFECTS["cushion_shape"]
-    mine = simulate_effect(
-        eff, full, eff.values(cushion_share=0.6, f_cushion_hz=6.0, zeta_cushion=0.25)[None, :], base_acc, 200.0
-    )
-    scale = np.max(np.abs(ref["seat_acc"]))
-    np.testing.assert_allclose(mine["seat_acc"], ref["seat_acc"], rtol=0, atol=1e-9 * scale)
+
+    def both(acc):
+        ref = simulate_effect(get_effect("payload_compliance"), full, np.array([[0.6, 6.0, 0.25, 0.0]]), acc, 200.0)
+        mine = simulate_effect(
+            eff, full, eff.values(cushion_share=0.6, f_cushion_hz=6.0, zeta_cushion=0.25)[None, :], acc, 200.0
+        )
+        return mine["seat_acc"], ref["seat_acc"], np.max(np.abs(ref["seat_acc"]))
+
+    mine, ref, scale = both(0.3 * base_acc)
+    np.testing.assert_allclose(mine, ref, rtol=0, atol=1e-9 * scale)
+    mine, ref, scale = both(base_acc)
+    assert np.max(np.abs(mine - ref)) > 1e-3 * scale
 
 
 def test_cushion_reading_of_known_springs():
@@ -541,3 +550,68 @@ def test_a_relaxing_cushion_says_so_and_stays_a_frequency_dependent_cushion():
     assert "relaxes: its rate rises x2 above 8 Hz" in r.sentence
     plain = dict(values, relaxing_share=0.0)
     assert "relaxes" not in eff.read_shape(plain, {"m": 65.0}, {"seat_acc_max_m_s2": 10.0}).sentence
+
+
+def test_a_slipping_cushion_runs_the_maxwell_slip_law_integrated_apart():
+    """seat_linear + a cushion whose foam slips (one Maxwell-slip element beside its spring) and that
+    lets go of its payload above 1 g of pull: the kernel against the same equations written here and
+    integrated by scipy's DOP853; without the element the response differs (the loop is seen)."""
+    from scipy.integrate import solve_ivp
+
+    from tuner.effects import get_baseline
+
+    rng = np.random.default_rng(6)
+    fs, n = 200.0, 800
+    base_acc = np.convolve(rng.normal(0.0, 30.0, n), np.ones(8) / 8, mode="same")
+    m, k, c, g = 65.0, 20e3, 500.0, 9.80665
+    phi, f_c, zeta, r_h, d_h = 0.5, 6.0, 0.1, 1.0, 0.5e-3
+    w = 2 * math.pi * f_c
+    row = get_baseline("seat_linear").full([k, c])
+    eff = SHAPE_EFFECTS["cushion_shape"]
+
+    def kernel(share):
+        values = eff.values(
+            cushion_share=phi, f_cushion_hz=f_c, zeta_cushion=zeta, slipping_share=share, slip_stroke_m=d_h
+        )
+        return simulate_effect(eff, row, values[None, :], base_acc, fs, outputs=("seat_acc",))["seat_acc"][0]
+
+    t = np.arange(n) / fs
+
+    def rhs(time, s):
+        x, v, u, ud, z = s
+        q = np.interp(time, t, base_acc)
+        rel = min(w * w * u + 2 * zeta * w * ud + r_h * w * w * z, g)  # its pull at most the weight
+        pan = (-(k * x + c * v) + phi * m * rel) / ((1 - phi) * m)
+        held = z / d_h  # the element's force over its slip force; it slips only while loading outward
+        return [v, pan - q, ud, -rel - pan, ud - max(ud * held, 0.0) * held]
+
+    sol = solve_ivp(rhs, (0.0, t[-1]), np.zeros(5), method="DOP853", t_eval=t, rtol=1e-10, atol=1e-12, max_step=1 / fs)
+    x, v, u, ud, z = sol.y
+    pull = w * w * u + 2 * zeta * w * ud + r_h * w * w * z
+    truth = (-(k * x + c * v) + phi * m * np.minimum(pull, g)) / ((1 - phi) * m)
+    rms = np.sqrt(np.mean(truth**2))
+    assert np.any(pull > g)  # the payload lifts off in this record
+    assert np.max(np.abs(z)) > 0.7 * d_h  # the element reaches its slip in this record
+    assert np.sqrt(np.mean((kernel(r_h) - truth) ** 2)) < 2e-4 * rms  # measured 3.0e-5 (the lift-off's kink)
+    assert np.sqrt(np.mean((kernel(0.0) - truth) ** 2)) > 0.05 * rms
+
+
+def test_a_slipping_cushion_reads_hysteretic_with_its_slip_force():
+    """The reading's slip force is m_p w^2 r_h d_h (closed form); a loop of a tenth of the load or
+    more within the deflection read is 'hysteretic'; the same element with a stroke beyond that
+    deflection never slips there and is a stiffer spring (the rate at rest holds it: f sqrt(1 + r_h))."""
+    eff = SHAPE_EFFECTS["cushion_shape"]
+    base, ctx = {"m": 65.0}, {"seat_acc_max_m_s2": 10.0}
+    values = dict(
+        zip(eff.names, eff.values(cushion_share=0.5, f_cushion_hz=6.0, slipping_share=1.0, slip_stroke_m=1e-3))
+    )
+    r = eff.read_shape(values, base, ctx)
+    w2 = (2 * math.pi * 6.0) ** 2
+    assert (r.place, r.shape) == ("cushion", "hysteretic")
+    assert r.numbers["slip_force_N"] == pytest.approx(32.5 * w2 * 1.0 * 1e-3)
+    assert r.numbers["loop_share"] == pytest.approx(w2 * 1e-3 / 10.0)
+    assert "slips at" in r.sentence and len(r.curves) == 2
+    never = dict(values, slip_stroke_m=10e-3)
+    r = eff.read_shape(never, base, ctx)
+    assert r.shape == "frequency_dependent" and r.numbers["loop_share"] == 0.0
+    assert r.numbers["f_rest_hz"] == pytest.approx(6.0 * math.sqrt(2.0), rel=1e-4)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import math
 import time
 from dataclasses import replace
@@ -133,6 +134,52 @@ def refit_candidate(base, effect, train, holdout, start, seed, opt: DiagnosisOpt
         "sims": [s["seat_acc"][0] for s in sims],
         "time_s": time.perf_counter() - t0,
     }
+
+
+def library_forms(effect) -> dict:
+    """{library effect name: values -> this shape's values} for a form-free shape that holds library
+    effects as special cases (its module's ``LIBRARY_FORMS``); {} for anything else."""
+    module = getattr(effect, "module", None)
+    if not module or getattr(effect, "place", None) is None:
+        return {}
+    return getattr(importlib.import_module(module), "LIBRARY_FORMS", {})
+
+
+def restarts_from_library(raws) -> list:
+    """(index into ``raws``, the library raw) for each form-free shape whose train fit ended above a
+    library effect it holds (``library_forms``): the shape can be that effect exactly or nearly, so a
+    worse fit is its search's failure, not its form's. Why: a shape's scan draws all its parameters at
+    random, a library effect's only its few: the frame shape fitted a crooked riser worse than
+    frame_mode, its own linear case (29 % against 49 % of the excess, held-out round 4's 10004)."""
+    by_name = {r["effect"].name: r for r in raws}
+    out = []
+    for i, raw in enumerate(raws):
+        held = [by_name[n] for n in library_forms(raw["effect"]) if n in by_name]
+        held = [r for r in held if np.isfinite(r["fit"].f) and r["fit"].f < raw["fit"].f]
+        if held:
+            out.append((i, min(held, key=lambda r: r["fit"].f)))
+    return out
+
+
+def restart_from_library(base, raw, library_raw, train, holdout, seed, opt: DiagnosisOptions) -> dict:
+    """``raw``'s shape refitted (``refit_candidate``) from ``library_raw``'s fitted point: its baseline
+    values and the shape's values that are the library effect's (``library_forms``), clipped to the
+    shape's bounds, every other shape parameter at its default; the refit's answer where it ends lower
+    on train, else ``raw`` (the fits' times and evaluations added either way)."""
+    shape, problem = raw["effect"], raw["problem"]
+    lib_fit = library_raw["fit"]
+    mapped = library_forms(shape)[library_raw["effect"].name](lib_fit.effect, lib_fit.baseline)
+    values = shape.values(
+        {n: float(np.clip(v, p.lower, p.upper)) for n, v in mapped.items() for p in shape.parameters if p.name == n}
+    )
+    start = problem.to_search(lib_fit.baseline, values)
+    new = refit_candidate(base, shape, train, holdout, start, seed, opt)
+    kept = new if new["fit"].f < raw["fit"].f else raw
+    return dict(
+        kept,
+        n_evaluations=raw["n_evaluations"] + new["n_evaluations"],
+        time_s=raw["time_s"] + new["time_s"],
+    )
 
 
 def simplest_form(problem, best, tol: float):

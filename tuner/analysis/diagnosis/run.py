@@ -16,7 +16,7 @@ from ...effects.problem import EffectProblem, fit
 from ...effects.sets import EffectSet, added_member
 from ...errors import TunerInputError
 from ...parallel import SerialBackend, make_backend, single_blas_thread
-from .candidates import fit_candidate, refit_candidate, score_candidate
+from .candidates import fit_candidate, refit_candidate, restart_from_library, restarts_from_library, score_candidate
 from .coverage import travel_coverage
 from .features import SpectraCache, record_features
 from .ladder import band_gaps, climb, set_without
@@ -201,6 +201,15 @@ def _run_diagnosis(train, holdout, model, seed, jobs, progress, effects, backend
         return raw
 
     raws = backend.map(run_one, cands)
+    # a form-free shape that ended above a library effect it holds starts again from that effect's fit
+    restarts = restarts_from_library(raws)
+    for i, held in restarts:
+        say(f"candidate {raws[i]['effect'].name} starts again from {held['effect'].name}'s fit, a form it holds")
+    refits = backend.map(
+        lambda task: restart_from_library(base, raws[task[0]], task[1], train, holdout, seed, opt), restarts
+    )
+    for (i, _), refit in zip(restarts, refits):
+        raws[i] = refit
 
     def floors_with(fits):
         """Noise floors from the baseline's and ``fits``' holdout sims (noise.py), never from every

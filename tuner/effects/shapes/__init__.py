@@ -9,10 +9,13 @@ composes, simulates and fits like any library effect, in the one simulation core
 ``context`` what a reading needs to know of the records (the ranges they cover).
 ``pivots`` (``pivots_shape``) friction and presliding: Maxwell-slip elements whose loop is fitted.
 ``damper_mount`` (``damper_mount_shape``) parallel Maxwell branches: a frequency-dependent mount.
-``cushion`` (``cushion_shape``) a payload share on a spring of fitted shape (hinges per side) and a
-relaxing branch.
-``frame`` (``frame_shape``) the frame under the suspension on a spring of fitted shape with a slipping
-joint.
+``cushion`` (``cushion_shape``) a payload share on a spring of fitted shape (hinges per side), a
+relaxing branch and a slipping element, that lets go of its payload above 1 g of pull.
+``frame`` (``frame_shape``) the frame under the suspension on a spring of fitted shape (its sides apart)
+with a slipping joint.
+A shape module that holds library effects as special cases says how in ``LIBRARY_FORMS`` ({library
+effect name: its fitted values -> this shape's values}); the diagnosis starts such a shape again from
+that effect's fit when its own ended above it (``tuner.analysis.diagnosis.candidates``).
 ``main_spring`` (``main_spring_shape``) and ``damper`` (``damper_shape``): hinges in travel and in
 relative velocity at shares of the records' reach (``knots``), fitted with a ridge whose strength is
 chosen on held-out train data (``freedom``).

@@ -205,6 +205,24 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     return ShapeReading("damper_mount", shape, sentence, curves, numbers)
 
 
+def from_bushing_compliance(values: dict, baseline: dict) -> dict:
+    """``bushing_compliance``'s spring mount on a direct damper (``seat_linear``: C_s through K_m) as one
+    branch at its corner K_m / (2 pi C_s) carrying the whole C_s (exactly, without its own damping and
+    hardening)."""
+    k_m, c_s = values["K_mount_N_per_m"], baseline.get("C_s", 0.0)
+    corner = k_m / (2 * math.pi * c_s) if c_s > 0 else BAND_HZ[1]
+    return {
+        "k_branch_1_N_per_m": 0.0,
+        "k_branch_2_N_per_m": k_m,
+        "k_branch_3_N_per_m": 0.0,
+        "f_corner_hz": corner,
+        "damper_share": 1.0 if c_s > 0 else 0.0,
+    }
+
+
+LIBRARY_FORMS = {"bushing_compliance": from_bushing_compliance}  # the library effects this shape holds
+
+
 EFFECT = Effect(
     NAME,
     "form-free damper mount: parallel Maxwell branches whose stiffnesses are fitted",

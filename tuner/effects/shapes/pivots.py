@@ -371,6 +371,44 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     return ShapeReading("pivots", shape, sentence, curves, numbers)
 
 
+def from_coulomb_friction(values: dict, baseline: dict) -> dict:
+    """Nearest ``coulomb_friction``: its level on the rigid slider, its Stribeck peak as the static excess
+    (a Gaussian there, ``stick_decay`` here)."""
+    return {
+        "f_slip_1_N": values["F_coulomb_N"],
+        "f_slip_2_N": 0.0,
+        "f_slip_3_N": 0.0,
+        "F_static_excess_N": values["F_static_excess_N"],
+        "v_stick_m_s": values["v_stribeck_m_s"],
+    }
+
+
+def from_stiction(values: dict, baseline: dict) -> dict:
+    """Nearest ``stiction``: its excess over the baseline's Coulomb level, no element of this shape's own."""
+    return {
+        "f_slip_1_N": 0.0,
+        "f_slip_2_N": 0.0,
+        "f_slip_3_N": 0.0,
+        "F_static_excess_N": values["F_static_excess_N"],
+        "v_stick_m_s": values["v_stribeck_m_s"],
+    }
+
+
+def from_hysteresis(values: dict, baseline: dict) -> dict:
+    """Nearest ``hysteresis`` (Dahl): its force on the stiffer elastic element over its stroke (tanh here,
+    Dahl's exponential there)."""
+    return {
+        "f_slip_1_N": 0.0,
+        "f_slip_2_N": values["F_hyst_N"],
+        "f_slip_3_N": 0.0,
+        "stroke_m": values["delta_hyst_m"],
+        "F_static_excess_N": 0.0,
+    }
+
+
+LIBRARY_FORMS = {"coulomb_friction": from_coulomb_friction, "stiction": from_stiction, "hysteresis": from_hysteresis}
+
+
 EFFECT = Effect(
     NAME,
     "form-free pivot friction: Maxwell-slip elements whose loop is fitted, plus a static excess",
