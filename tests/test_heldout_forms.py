@@ -40,6 +40,7 @@ ROUNDS = {
     2: ("truths.heldout.round2.forms", 9801),
     3: ("truths.heldout.round3.forms", 9901),
     4: ("truths.heldout.round4.forms", 10001),
+    5: ("truths.heldout.round5.forms", 10101),
 }
 MODULES = {k: importlib.import_module(m) for k, (m, _) in ROUNDS.items()}
 CASES = [(k, c, b) for k, mod in MODULES.items() for c in mod.HELD_OUT_FORMS for b in c.baselines]
