@@ -203,6 +203,15 @@ riser or cantilever frame) and read it ``hysteretic`` (its joint fitted at 10 % 
 load), where ``frame_mode`` read the frequency-dependent frame the truth is; 9205 now names a mount
 beside its cushion and stop. The timing case with every candidate took 95.8 s warm (58.2 s before) and
 290 s cold (190 s): the two richer shapes cost most in the third rung's fits (38.8 s).
+Then (2026-12-25, issue 31, the code of held-out round 5's freeze, 9cf7798; developed on round 4's
+spent forms) the cushion's shape gained a slipping element and lets go of its payload above 1 g of
+pull, the frame's rate change may differ between its sides, and a shape whose fit ends above a
+library effect it holds starts again from that effect's fit (``LIBRARY_FORMS``). Run here with
+``--candidates both``: compound sets right by place and shape 8/10 (5/10 at aa5adfe): 9203, 9206 and
+9210's frames read ``frequency_dependent`` again, the frame shape restarted from ``frame_mode``'s fit
+where its own had ended above it, and its joint no longer takes the rung; 9205 went from a wrong set
+to ``unexplained``; exact 6/10 and other-form singles 10/11 as before. The timing case took 95.2 s
+warm and 342 s cold (95.8 and 290 s): the restarts cost little warm, the new kernels more to compile.
 
     python benchmarks/diagnose_independent.py [--out DIR] [--quick]      (7-15 minutes on 2 cores)
 """
@@ -604,6 +613,7 @@ def main(argv=None) -> int:
     if args.render_only:  # the numbers are the earlier run's: so is the provenance
         payload = json.loads(args.render_only.read_text())
         payload.setdefault("provenance", common.UNRECORDED)
+        payload["history"] = _history()  # the script's account of the runs, this one's included; no number
         return publish(payload, args.out)
     machine = common.machine()
     t0 = time.perf_counter()
