@@ -133,3 +133,24 @@ def test_a_rate_change_past_the_knot_reads_hardening_or_softening():
     # past the knot the spring carries the load at d + (r - d) (1 + r_c) = linear deflection
     linear = 520.0 / (10.0 * (2 * math.pi * 25.0) ** 2)
     assert hard.numbers["deflection_max_m"] == pytest.approx(0.3e-3 + (linear - 0.3e-3) / 4.0, rel=0.02)
+
+
+def test_the_frame_curves_say_what_their_reference_line_is():
+    """The baseline has no frame: the dashed line of the frame's curves is its rate at rest, and the
+    report's legend says so (it said 'baseline model'); a shape at a place the baseline has keeps it."""
+    from tuner.report.diagnose_page import restoring_force_figures
+
+    r = FRAME.read_shape(
+        dict(zip(FRAME.names, FRAME.values(f_frame_hz=18.0, joint_slip_N=60.0, joint_stroke_m=0.3e-3))),
+        {"m": 65.0},
+        {"seat_acc_max_m_s2": 10.0},
+    )
+    assert all("rate at rest" in c.reference for c in r.curves)
+    doc = {
+        "verdict": {"effects": [{"effect": "frame_shape", "place": "frame", "shape": r.shape, "reading": r.to_dict()}]}
+    }
+    figures = restoring_force_figures(doc)
+    assert [f.data[1].name for f in figures] == [c.reference for c in r.curves]
+    from tuner.effects.shapes.reading import Curve
+
+    assert Curve("deflection", "m", (0.0,), (0.0,), (0.0,)).to_dict()["reference"] == "baseline model"

@@ -78,7 +78,10 @@ def restoring_force_figures(doc: dict):
             )
             fig.add_trace(
                 go.Scatter(
-                    x=x, y=none_to_nan(curve["baseline"]), name="baseline model", line=dict(color="#333", dash="dash")
+                    x=x,
+                    y=none_to_nan(curve["baseline"]),
+                    name=curve.get("reference", "baseline model"),
+                    line=dict(color="#333", dash="dash"),
                 )
             )
             fig.update_layout(

@@ -133,7 +133,9 @@ def _restoring_force_figure(plt, report, data):
             "--",
             color="tab:red",
             lw=1.2,
-            label=f"baseline {report.model}",
+            label=curve["reference"]
+            if curve.get("reference", "baseline model") != "baseline model"
+            else f"baseline {report.model}",
         )
         ax.plot(
             scale * np.array(curve["x"]),

@@ -319,11 +319,15 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
         shape, tail = "hardening", f"that stiffens {r_c:.2g}x by {mm(u_c)} of compression"
     else:
         shape, tail = "frequency_dependent", f"linear to {mm(u_c)} of compression (rate x{r_c:.2g}): a cushion mode"
-    curves = (Curve("deflection", "m", tuple(map(float, u)), tuple(map(float, force)), tuple(0.0 for _ in u)),)
+    none = "no cushion (the baseline's payload is rigid)"
+    curves = (
+        Curve("deflection", "m", tuple(map(float, u)), tuple(map(float, force)), (0.0,) * u.size, reference=none),
+    )
     if slip_force > 0.0:
         xs, loop = loop_force(np.array([0.0, -u_c, u_e, -u_c]), np.array([slip_force]), np.array([d_h]), LOOP_STEPS)
         spring_at = m_p * _spring_np(xs, values)
-        curves += (Curve("stroke", "m", tuple(map(float, xs)), tuple(map(float, spring_at + loop)), (0.0,) * xs.size),)
+        loop = tuple(map(float, spring_at + loop))
+        curves += (Curve("stroke", "m", tuple(map(float, xs)), loop, (0.0,) * xs.size, reference=none),)
     if r_e >= RATE_CHANGE or r_e <= 1.0 / RATE_CHANGE:
         tail += f"; on extension its rate is x{r_e:.2g} by {mm(u_e)}"
     if numbers["relaxing_share"] >= RELAXING_SHARE and shape != "linear":

@@ -54,6 +54,7 @@ NONLINEAR_SHARE = 0.1  # a joint or a rate change that moves the frame's force b
 MIN_RATE_CHANGE = -0.8  # the softest a side may get past the knot: 0.2 x the rate at rest
 V_FRAME_MAX_M_S = 0.1  # frame deflection rate the stability estimate assumes (1 mm at 15 Hz)
 LOOP_STEPS = 400  # RK4 steps a side of the reading's loop
+REST_RATE = "the frame's rate at rest (the baseline has no frame)"  # the curves' reference line
 
 PARAMETERS = (
     EffectParameter(
@@ -217,6 +218,7 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
             tuple(map(float, r)),
             tuple(map(float, spring_force(r, values))),
             tuple(map(float, at_rest * r)),
+            reference=REST_RATE,
         ),
         Curve(
             "stroke",
@@ -224,6 +226,7 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
             tuple(map(float, xs)),
             tuple(map(float, spring_force(xs, values) + loop)),
             tuple(map(float, at_rest * xs)),
+            reference=REST_RATE,
         ),
     )
     return ShapeReading("frame", shape, head + tail, curves, numbers)

@@ -67,6 +67,9 @@ class Curve:
     force: tuple
     baseline: tuple
     force_unit: str = "N"
+    # what ``baseline`` is, for a plot's legend: the baseline model's own force at the place, or, where
+    # the baseline has no such place (a frame, a cushion), the reference the shape's curve is read against
+    reference: str = "baseline model"
 
     def to_dict(self) -> dict:
         return {
@@ -76,6 +79,7 @@ class Curve:
             "force_unit": self.force_unit,
             "force": list(self.force),
             "baseline": list(self.baseline),
+            "reference": self.reference,
         }
 
 
