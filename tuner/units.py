@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+STANDARD_GRAVITY_M_S2 = 9.80665  # g_n (CGPM 1901): the one gravity of every model, reading and check
+
 # unit as written -> (SI unit, factor: value_SI = value * factor)
 _UNITS = {
     "kg": ("kg", 1.0),

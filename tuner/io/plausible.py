@@ -38,8 +38,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import RecordingError
+from ..units import STANDARD_GRAVITY_M_S2
 
-STANDARD_GRAVITY = 9.80665
+STANDARD_GRAVITY = STANDARD_GRAVITY_M_S2
 G_MEAN_BAND = (0.9, 1.1)  # |mean| of an acceleration in g with gravity
 G_MEAN_MAX_STD = 0.5
 GRAVITY_MEAN_BAND = (8.8, 10.8)  # |mean| of an acceleration in m/s² with gravity

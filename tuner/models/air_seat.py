@@ -47,11 +47,12 @@ import numba as nb
 import numpy as np
 
 from ..simulation.model import Model
+from ..units import STANDARD_GRAVITY_M_S2
 from . import curve_table, scissor
 from .curve_table import curve_value
 from .scissor import poly6
 
-G_M_S2 = 9.80665  # 002 Eq. 5.2
+G_M_S2 = STANDARD_GRAVITY_M_S2  # 002 Eq. 5.2
 AIR_DAMPING_TUNED_HZ = 5.0  # 002 Sec. 6.2 tuned the spring's internal damping at 5 Hz
 MAX_STEP_S = 2.5e-3  # 0.05 % rel. RMS of seat_acc vs a 0.31 ms reference (example record, 3 m/s^2 with stops); stable for the shipped problem's box
 DEFAULT_SEAT = Path(__file__).resolve().parent.parent / "datasets" / "air_seat" / "seat.toml"

@@ -53,6 +53,7 @@ import numpy as np
 
 from ..simulation import Model, Response, simulate, substeps
 from ..simulation.reduce import time_rms
+from ..units import STANDARD_GRAVITY_M_S2
 
 # ---------------------------------------------------------------------------------------------
 # parameters
@@ -101,7 +102,7 @@ OUTPUTS: dict[str, str] = {
 }
 _KERNEL_OUTPUTS = tuple(k for k in OUTPUTS if k != "body_jerk")
 
-G_M_S2 = 9.80665
+G_M_S2 = STANDARD_GRAVITY_M_S2
 
 
 def parameter_matrix(values: dict | None = None, **overrides) -> np.ndarray:

@@ -13,6 +13,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..units import STANDARD_GRAVITY_M_S2
+
 
 @dataclass(frozen=True)
 class Range:
@@ -126,7 +128,7 @@ def refuse_unphysical(values: dict, where: str, model: str = "seat") -> None:
 
 
 # A seat or cab floor never sees 1000 g; larger samples are corrupt (a flipped byte, a wrong column)
-MAX_ACCELERATION_M_S2 = 1000 * 9.80665
+MAX_ACCELERATION_M_S2 = 1000 * STANDARD_GRAVITY_M_S2
 MAX_TRAVEL_M = 10.0
 
 

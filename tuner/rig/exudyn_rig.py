@@ -42,9 +42,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import TunerInputError
+from ..units import STANDARD_GRAVITY_M_S2
 
 TERMS = ("friction", "stops", "geometry")
-G_M_S2 = 9.80665
+G_M_S2 = STANDARD_GRAVITY_M_S2
 
 
 @dataclass(frozen=True)

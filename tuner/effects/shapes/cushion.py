@@ -63,6 +63,7 @@ import math
 import numba as nb
 import numpy as np
 
+from ...units import STANDARD_GRAVITY_M_S2 as G_M_S2  # the payload's weight per unit mass: all it holds
 from ..base import Effect, EffectParameter
 from .context import acceleration_scale
 from .pivots import loop_force, slip_rate
@@ -79,7 +80,6 @@ V_CUSHION_MAX_M_S = 0.5  # cushion deflection rate the stability estimate assume
 # payload that lifts off moves at up to about this against the pan on the gravel records: at 0.1 m/s a
 # 0.4 mm slip diverged in flight)
 LOOP_STEPS = 400  # RK4 steps a side of the reading's loop
-G_M_S2 = 9.80665  # standard gravity: the payload's weight per unit mass, all the cushion holds at rest
 
 PARAMETERS = (
     EffectParameter("cushion_share", "-", 0.5, 0.02, 0.9, 0.0, "share of the mass m riding on the cushion"),
