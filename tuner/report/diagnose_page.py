@@ -65,6 +65,8 @@ def restoring_force_figures(doc: dict):
     """One figure per fitted curve of the verdict's rungs: total force of the place and the baseline's."""
     import plotly.graph_objects as go
 
+    from ..effects.shapes.reading import BASELINE_REFERENCE
+
     figures = []
     for e in doc["verdict"].get("effects", ()):
         reading = e.get("reading") or {}
@@ -80,7 +82,7 @@ def restoring_force_figures(doc: dict):
                 go.Scatter(
                     x=x,
                     y=none_to_nan(curve["baseline"]),
-                    name=curve.get("reference", "baseline model"),
+                    name=curve.get("reference", BASELINE_REFERENCE),
                     line=dict(color="#333", dash="dash"),
                 )
             )

@@ -139,10 +139,8 @@ def refit_candidate(base, effect, train, holdout, start, seed, opt: DiagnosisOpt
 def library_forms(effect) -> dict:
     """{library effect name: values -> this shape's values} for a form-free shape that holds library
     effects as special cases (its module's ``LIBRARY_FORMS``); {} for anything else."""
-    module = getattr(effect, "module", None)
-    if not module or getattr(effect, "place", None) is None:
-        return {}
-    return getattr(importlib.import_module(module), "LIBRARY_FORMS", {})
+    module = getattr(effect, "module", None)  # a fault's EffectSet has none; a library effect's, no forms
+    return getattr(importlib.import_module(module), "LIBRARY_FORMS", {}) if module else {}
 
 
 def restarts_from_library(raws) -> list:
@@ -169,9 +167,8 @@ def restart_from_library(base, raw, library_raw, train, holdout, seed, opt: Diag
     shape, problem = raw["effect"], raw["problem"]
     lib_fit = library_raw["fit"]
     mapped = library_forms(shape)[library_raw["effect"].name](lib_fit.effect, lib_fit.baseline)
-    values = shape.values(
-        {n: float(np.clip(v, p.lower, p.upper)) for n, v in mapped.items() for p in shape.parameters if p.name == n}
-    )
+    bounds = {p.name: (p.lower, p.upper) for p in shape.parameters}
+    values = shape.values({n: float(np.clip(v, *bounds[n])) for n, v in mapped.items()})
     start = problem.to_search(lib_fit.baseline, values)
     new = refit_candidate(base, shape, train, holdout, start, seed, opt)
     kept = new if new["fit"].f < raw["fit"].f else raw

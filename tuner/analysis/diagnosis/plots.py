@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ...effects.shapes.reading import BASELINE_REFERENCE
 from ...io.atomic import atomic_path
 from ...signals.spectra import welch_psd
 from .signals import lowpass, segment_s
@@ -127,15 +128,14 @@ def _restoring_force_figure(plt, report, data):
                 centres.append(0.5 * (edges[b] + edges[b + 1]))
                 medians.append(float(np.median(measured[sel])))
         ax.plot(scale * np.array(centres), medians, "k-o", ms=3, lw=1.2, label="measured (binned median)")
+        reference = curve.get("reference", BASELINE_REFERENCE)  # a place the baseline lacks says its own
         ax.plot(
             scale * np.array(curve["x"]),
             curve["baseline"],
             "--",
             color="tab:red",
             lw=1.2,
-            label=curve["reference"]
-            if curve.get("reference", "baseline model") != "baseline model"
-            else f"baseline {report.model}",
+            label=f"baseline {report.model}" if reference == BASELINE_REFERENCE else reference,
         )
         ax.plot(
             scale * np.array(curve["x"]),

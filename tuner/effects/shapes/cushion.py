@@ -33,15 +33,15 @@ cushion runs on g alone, above it on g plus r_m w^2. And a foam's loop is largel
 its cells buckle and rub, and the force on unloading lies below the loading one by about as much at
 0.1 Hz as at 10 Hz (the Mullins-type stress softening and the friction of polyurethane foam), which no
 viscous branch carries: a slipping element carries a loop per cycle whose width does not move with
-frequency (r_h in [0, 3], d_h log 0.5-10 mm (a foam's loop rounds over millimetres), ``shape`` parameters: half of a scan keeps no element,
-r_h = 0, which adds 0 z_h). r_m in [0, 3] and tau (log, 2-300 ms) are
-``shape`` parameters: half of a scan keeps the Kelvin-Voigt cushion (r_m = 0, which adds 0 z:
-the arithmetic of the cushion without the branch). The cushion pushes and cannot pull: it carries the payload's weight at rest, m_p g, so its force
-relative to rest is at most that, rel <= g (lift-off: past it the payload flies free of the pan; a
-seat's occupant or sandbags leave the cushion above 1 g of relative pull, which the gravel records
-reach). Branch-free, no pow (sqrt, min only). The knot d is ONE fitted
-scale (log, 0.5-20 mm, shared by both sides; ``EffectProblem`` has no parameter held fixed); p_c,
-r_e and d are ``shape`` parameters: half of a scan keeps the linear cushion. Off: phi = 0 (the
+frequency (r_h in [0, 3], d_h log 0.5-10 mm: a foam's loop rounds over millimetres; ``shape``
+parameters: half of a scan keeps no element, r_h = 0, which adds 0 z_h). r_m in [0, 3] and tau (log,
+2-300 ms) are ``shape`` parameters: half of a scan keeps the Kelvin-Voigt cushion (r_m = 0, which adds
+0 z: the arithmetic of the cushion without the branch). The cushion pushes and cannot pull: it carries
+the payload's weight at rest, m_p g, so its force relative to rest is at most that, rel <= g (lift-off:
+past it the payload flies free of the pan; a seat's occupant or sandbags leave the cushion above 1 g of
+relative pull, which the gravel records reach). Branch-free, no pow (sqrt, min only). The knot d is ONE
+fitted scale (log, 0.5-20 mm, shared by both sides; ``EffectProblem`` has no parameter held fixed);
+p_c, r_e and d are ``shape`` parameters: half of a scan keeps the linear cushion. Off: phi = 0 (the
 payload states are driven but carry no force).
 
 Reading (``read_shape``): the cushion's force-deflection m phi g(u) over the deflections the records

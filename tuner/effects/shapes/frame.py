@@ -77,7 +77,7 @@ PARAMETERS = (
         "frame_rate_change",
         "-",
         0.0,
-        -0.8,
+        MIN_RATE_CHANGE,
         4.0,
         0.0,
         "rate change past the knot, both sides (share of the rate at rest; < 0 softens)",
@@ -101,14 +101,20 @@ PARAMETERS = (
 
 
 @nb.njit(inline="always")
+def side_changes(r_c, asym):
+    """(r_+, r_-): the spring's rate change past the knot for r > 0 and for r < 0 (shares of the rate at
+    rest), each no softer than MIN_RATE_CHANGE; the hook's and the reading's."""
+    return max(r_c * (1.0 + asym), MIN_RATE_CHANGE), max(r_c * (1.0 - asym), MIN_RATE_CHANGE)
+
+
+@nb.njit(inline="always")
 def hook(x, v, acc, q, inv_m, r, r_rate, z, f_frame, zeta, m_frame, knot, r_c, asym, f_joint, stroke):
     if f_frame > 1e300:  # rigid frame: the baseline exactly
         return 0.0, 0.0, 0.0, 0.0, x, v
     w = 2.0 * math.pi * f_frame
     width = HINGE_WIDTH * knot
     half_inv = 0.5 / width
-    r_pos = max(r_c * (1.0 + asym), MIN_RATE_CHANGE)
-    r_neg = max(r_c * (1.0 - asym), MIN_RATE_CHANGE)
+    r_pos, r_neg = side_changes(r_c, asym)
     beyond = r_pos * smooth_hinge(r, knot, width, half_inv) - r_neg * smooth_hinge(-r, knot, width, half_inv)
     wz = z / stroke
     rdd = -w * w * (r + beyond) - 2.0 * zeta * w * r_rate - f_joint * wz / m_frame - acc / (inv_m * m_frame) - q
@@ -116,9 +122,9 @@ def hook(x, v, acc, q, inv_m, r, r_rate, z, f_frame, zeta, m_frame, knot, r_c, a
 
 
 def fastest_rate(coef, eff, fscale):
-    """``frame_mode``'s, on the stiffest rate the spring reaches (w^2 (1 + max(r_c (1 + |a|), 0))) plus the joint's
-    presliding stiffness f_j / d_j, and the joint's slip rate 2 |r'| / d_j at V_FRAME_MAX_M_S; a run
-    that goes further is caught by the accuracy check."""
+    """``frame_mode``'s, on the stiffest rate the spring reaches (w^2 (1 + max(r_c (1 + |a|), 0))) plus
+    the joint's presliding stiffness f_j / d_j, and the joint's slip rate 2 |r'| / d_j at
+    V_FRAME_MAX_M_S; a run that goes further is caught by the accuracy check."""
     rigid = ~np.isfinite(eff[:, 0])
     w = 2 * np.pi * np.where(rigid, 0.0, eff[:, 0])
     m_f = np.maximum(eff[:, 2], 1e-12)
@@ -135,15 +141,9 @@ def spring_force(r, values: dict) -> np.ndarray:
     knot = values["frame_knot_m"]
     width = HINGE_WIDTH * knot
     r = np.asarray(r, dtype=float)
-    r_pos, r_neg = side_changes(values)
+    r_pos, r_neg = side_changes(float(values["frame_rate_change"]), float(values.get("frame_rate_asymmetry", 0.0)))
     beyond = r_pos * hinge_np(r, knot, width) - r_neg * hinge_np(-r, knot, width)
     return values["m_frame_kg"] * w * w * (r + beyond)
-
-
-def side_changes(values: dict) -> tuple[float, float]:
-    """(r_+, r_-): the spring's rate change past the knot for r > 0 and for r < 0 (as the hook's)."""
-    r_c, a = values["frame_rate_change"], values.get("frame_rate_asymmetry", 0.0)
-    return max(r_c * (1.0 + a), MIN_RATE_CHANGE), max(r_c * (1.0 - a), MIN_RATE_CHANGE)
 
 
 def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
@@ -151,9 +151,9 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     ``load_N`` (the suspension force read at: m x the records' largest seat acceleration),
     ``deflection_max_m`` (where the spring alone carries it, on the side whose spring departs more from
     its rate at rest), ``rate_ratio`` (the spring's rate there over its rate at rest; per side
-    ``rate_ratio_positive`` / ``rate_ratio_negative``), ``joint_slip_N``, ``joint_stroke_m``, ``joint_share`` and
-    ``spring_share`` (the joint's force, and the spring's departure from its rate at rest, over the
-    load)."""
+    ``rate_ratio_positive`` / ``rate_ratio_negative``), ``joint_slip_N``, ``joint_stroke_m``,
+    ``joint_share`` and ``spring_share`` (the joint's force, and the spring's departure from its rate at
+    rest, over the load)."""
     load = baseline.get("m", 65.0) * acceleration_scale(context)
     law = lambda r: float(spring_force(r, values)) / values["m_frame_kg"]  # noqa: E731  (per unit mass)
     w = 2 * math.pi * values["f_frame_hz"]
@@ -237,7 +237,7 @@ def from_frame_mode(values: dict, baseline: dict) -> dict:
     return {n: values[n] for n in ("f_frame_hz", "zeta_frame", "m_frame_kg")}
 
 
-LIBRARY_FORMS = {"frame_mode": from_frame_mode}  # the library effects this shape holds (``nested``)
+LIBRARY_FORMS = {"frame_mode": from_frame_mode}  # the library effects this shape holds (a fit's restart)
 
 
 EFFECT = Effect(

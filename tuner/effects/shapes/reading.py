@@ -48,6 +48,9 @@ STICK_SHARE = 0.1  # friction: the force at 1 % of the speed range at least this
 STICK_SPEED_SHARE = 0.01  # (a damper's force there is about 1 % of its largest; a friction's is all of it)
 
 
+BASELINE_REFERENCE = "baseline model"  # a Curve's ``baseline`` where it is the baseline's own force
+
+
 def curve_grid(top: float, n: int = 40) -> np.ndarray:
     """A grid over [-top, top] for ``classify_curve``: zero, and n points a side log-spaced from 0.5 %
     of ``top`` (where friction steps and dead zones show) to ``top`` (where hardening does)."""
@@ -69,7 +72,7 @@ class Curve:
     force_unit: str = "N"
     # what ``baseline`` is, for a plot's legend: the baseline model's own force at the place, or, where
     # the baseline has no such place (a frame, a cushion), the reference the shape's curve is read against
-    reference: str = "baseline model"
+    reference: str = BASELINE_REFERENCE
 
     def to_dict(self) -> dict:
         return {
