@@ -889,3 +889,23 @@ def test_hovering_a_pareto_design_shows_its_parameters_and_objectives(browser, p
     label = browser.hover_text(pareto_run / "report.html")
     rows = [" ".join(f"{c} {row[c]:.5g}" for c in frame.columns[:-1]) for _, row in frame.iterrows()]
     assert label.replace(" ", "") in [r.replace(" ", "") for r in rows], (label, rows[:3])
+
+
+def test_an_unexplained_page_does_not_call_the_climbed_ladder_its_verdict():
+    """An 'unexplained' verdict keeps the ladder it climbed (verdict.effects); the page's head says
+    'unexplained' and names that ladder as climbed, not as the verdict (it read "Verdict:
+    'end_stop', read by shape: ..." above "no candidate explains the gap")."""
+    from tuner.report.diagnose_page import diagnose_page
+
+    doc = diagnosis_document(0.15)
+    doc["verdict"] = dict(
+        doc["verdict"], effect="unexplained", confidence=None, summary="No candidate explains the gap"
+    )
+    page = diagnose_page(doc)
+    import html
+
+    assert html.escape("Verdict: 'unexplained' (the ladder climbed, not a finding: end_stop;") in page
+    assert html.escape("Verdict: 'end_stop'") not in page
+    assert html.escape(
+        "Verdict: 'end_stop' (confidence 0.90), read by shape: main spring: hardening knee"
+    ) in diagnose_page(diagnosis_document(0.02))

@@ -100,15 +100,27 @@ def restoring_force_figures(doc: dict):
 
 def diagnose_page(doc: dict) -> str:
     v, b = doc["verdict"], doc["baseline"]
-    names = " + ".join(e["effect"] for e in v.get("effects", ())) or v.get("effect")
-    head = f"Verdict: {names!r}" + (f" (confidence {v['confidence']:.2f})" if v.get("confidence") is not None else "")
     places = "; ".join(
         f"{e['place'].replace('_', ' ')}: {e['shape'].replace('_', ' ')}"
         for e in v.get("effects", ())
         if e.get("place") and e.get("shape")
     )
+    if v.get("effect") in ("unexplained", "none"):
+        # the ladder climbed is still reported, but it is not the verdict: an 'unexplained' page read
+        # "Verdict: 'payload_compliance', read by shape: cushion: hardening" above its own summary's "no
+        # candidate explains the gap"
+        climbed = " + ".join(e["effect"] for e in v.get("effects", ()))
+        head = f"Verdict: {v['effect']!r}" + (
+            f" (the ladder climbed, not a finding: {climbed}; {places})" if climbed else ""
+        )
+    else:
+        names = " + ".join(e["effect"] for e in v.get("effects", ())) or v.get("effect")
+        head = f"Verdict: {names!r}" + (
+            f" (confidence {v['confidence']:.2f})" if v.get("confidence") is not None else ""
+        )
+        head += f", read by shape: {places}" if places else ""
     verdict = [
-        head + (f", read by shape: {places}" if places else "") + ".",
+        head + ".",
         v.get("summary", ""),
         f"Where: {doc.get('where', {}).get('summary', '')}",
         f"Baseline holdout gap {b['holdout_gap']:.3g} ({doc.get('gap_metric')}), noise floor {b['noise_floor']:.3g}.",
