@@ -135,6 +135,29 @@ def test_a_rate_change_past_the_knot_reads_hardening_or_softening():
     assert hard.numbers["deflection_max_m"] == pytest.approx(0.3e-3 + (linear - 0.3e-3) / 4.0, rel=0.02)
 
 
+def test_a_rate_change_on_one_side_only_reads_asymmetric_by_the_rule_of_every_curve():
+    """A riser that bows on one side of its load only (a = +-1) is asymmetric, as a main spring's curve
+    with one hardening end is (reading.side_class, one rule); a slight split of a rate change both
+    sides share stays hardening."""
+    from tuner.effects.shapes.reading import side_class
+
+    for a, side in ((1.0, "extended"), (-1.0, "compressed")):
+        r = _read(frame_rate_change=1.5, frame_rate_asymmetry=a, frame_knot_m=0.3e-3)
+        assert r.shape == "asymmetric" and side in r.sentence, r.sentence
+        one, other = ("rate_ratio_positive", "rate_ratio_negative")[:: int(a)]
+        assert r.numbers[one] == pytest.approx(4.0, rel=0.02) and r.numbers[other] == pytest.approx(1.0, abs=1e-6)
+    near = _read(frame_rate_change=3.0, frame_rate_asymmetry=0.1, frame_knot_m=0.3e-3)
+    assert near.shape == "hardening" and near.numbers["rate_ratio"] == pytest.approx(4.3, rel=0.02)
+    # the rule itself: one end changed, ends apart by SIDE_RATIO, both changed alike, neither
+    assert side_class(2.0, 1.0, 1.0) == side_class(1.0, 0.5, 1.0) == "asymmetric"
+    assert side_class(3.0, 2.0, 1.0) == "asymmetric"  # both harden, one 1.5x the other
+    assert (side_class(3.0, 2.5, 1.0), side_class(0.5, 0.6, 1.0), side_class(1.2, 1.1, 1.0)) == (
+        "hardening",
+        "softening",
+        "linear",
+    )
+
+
 def test_the_frame_curves_say_what_their_reference_line_is():
     """The baseline has no frame: the dashed line of the frame's curves is its rate at rest, and the
     report's legend says so (it said 'baseline model'); a shape at a place the baseline has keeps it."""

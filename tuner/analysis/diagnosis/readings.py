@@ -161,6 +161,7 @@ NEAREST = {
     ("frame", "hysteretic"): "frame_mode",
     ("frame", "hardening"): "frame_mode",
     ("frame", "softening"): "frame_mode",
+    ("frame", "asymmetric"): "frame_mode",
 }
 
 

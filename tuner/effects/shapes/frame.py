@@ -27,10 +27,12 @@ branches on it, as ``frame_mode``'s does).
 Reading (``read_shape``): the frame's restoring force against its own deflection over the loads the
 records put on it (the suspension's force m x the records' largest seat acceleration,
 ``shapes.context.acceleration_scale``): ``hysteretic`` when the joint's slip force is at least
-NONLINEAR_SHARE of that load and slips within the deflection it gives; ``hardening`` / ``softening``
-when the spring's rate there is RATE_CHANGE x (or 1 / RATE_CHANGE x) its rate at rest, and its force
-moves by NONLINEAR_SHARE of the load; the larger of the two in force when both are; else
-``frequency_dependent`` (a linear frame mode, what ``frame_mode`` reads).
+NONLINEAR_SHARE of that load and slips within the deflection it gives; when the spring's rate there
+is RATE_CHANGE x (or 1 / RATE_CHANGE x) its rate at rest on a side, and its force moves by
+NONLINEAR_SHARE of the load, the two sides' rates are read by the rule of every place's curves
+(``reading.side_class``): ``asymmetric`` when one side changes and the other does not or they differ
+by SIDE_RATIO, else ``hardening`` / ``softening``; the larger of joint and spring in force when both
+are; else ``frequency_dependent`` (a linear frame mode, what ``frame_mode`` reads).
 """
 
 from __future__ import annotations
@@ -46,7 +48,7 @@ from .context import acceleration_scale
 from .cushion import deflection_carrying
 from .knots import hinge_np
 from .pivots import loop_force, slip_rate_of
-from .reading import RATE_CHANGE, Curve, ShapeReading, mm
+from .reading import RATE_CHANGE, Curve, ShapeReading, mm, side_class
 
 NAME = "frame_shape"
 HINGE_WIDTH = 0.3  # the hinge's rounding over the knot distance
@@ -173,7 +175,6 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     r_max, ratio, spring_share = (
         (r_pos, ratio_pos, share_pos) if share_pos >= share_neg else (r_neg, ratio_neg, share_neg)
     )
-    one_sided = abs(ratio_pos - ratio_neg) > 0.25 * abs(ratio - 1.0)
     f_j, stroke = float(values["joint_slip_N"]), float(values["joint_stroke_m"])
     joint_share = f_j / load if stroke < r_max else 0.0  # a joint that never slips is a stiffer spring
     numbers = {
@@ -199,9 +200,11 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
         shape = "hysteretic"
         tail = f"; its joint slips at {f_j:.3g} N over {mm(stroke)} (a loop per cycle, {joint_share:.0%} of its load)"
     elif elastic and spring_share >= NONLINEAR_SHARE:
-        shape = "hardening" if ratio > 1.0 else "softening"
+        # the sides read by the rule every place's curves are read by (a riser that bows on one side
+        # of its load only is asymmetric, not hardening)
+        shape = side_class(ratio_pos, ratio_neg, 1.0)
         tail = f"; it {'stiffens' if ratio > 1.0 else 'softens'} to x{ratio:.2g} of its rate by {mm(r_max)}"
-        if one_sided:
+        if shape == "asymmetric":
             tail += (
                 f" {'extended' if share_pos >= share_neg else 'compressed'} "
                 f"(x{ratio_pos:.2g} extended, x{ratio_neg:.2g} compressed: one side more than the other)"

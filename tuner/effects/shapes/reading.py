@@ -192,23 +192,41 @@ def classify_curve(x, force, *, against: str = "deflection", baseline=None, rest
         "knee_positive": kn_p,
         "knee_negative": kn_n,
     }
-    scale = max(abs(k_pos), abs(k_neg), abs(mid), 1e-300)
-    r_p, r_n = (k_pos / mid, k_neg / mid) if mid > 1e-9 * scale else (math.inf, math.inf)
+    r_p, r_n = end_ratios(k_pos, k_neg, mid)
     numbers |= {"ratio_positive": r_p, "ratio_negative": r_n}
     sharp = [(b - a) <= KNEE_SPAN * top for a, b in ((kn_p, kn80_p), (kn_n, kn80_n)) if math.isfinite(a)]
     sharp = bool(sharp) and all(sharp)
     if sharp and mid < DEAD_ZONE_SHARE * min(k_pos, k_neg) and (rest_rate <= 0 or mid < rest_rate):
         return "dead_zone", numbers
+    shape = side_class(k_pos, k_neg, mid)
+    return ("knee" if shape == "hardening" and sharp else shape), numbers
+
+
+def end_ratios(rate_positive: float, rate_negative: float, rate_middle: float) -> tuple[float, float]:
+    """Each end's rate over the middle's (both inf when the middle has next to no rate)."""
+    scale = max(abs(rate_positive), abs(rate_negative), abs(rate_middle), 1e-300)
+    if rate_middle > 1e-9 * scale:
+        return rate_positive / rate_middle, rate_negative / rate_middle
+    return math.inf, math.inf
+
+
+def side_class(rate_positive: float, rate_negative: float, rate_middle: float) -> str:
+    """The class of an elastic or damping law from its rate at each side's end and in the middle (or at
+    rest): ``asymmetric`` when one side's rate changes by RATE_CHANGE and the other's does not, or the
+    two ends' rates differ by SIDE_RATIO; else ``hardening`` / ``softening`` when both change; else
+    ``linear``. One rule for every place's curves (``classify_curve``) and the frame's two sides."""
+    k_pos, k_neg = rate_positive, rate_negative
+    r_p, r_n = end_ratios(k_pos, k_neg, rate_middle)
     harder = (r_p >= RATE_CHANGE, r_n >= RATE_CHANGE)
     softer = (r_p <= 1.0 / RATE_CHANGE, r_n <= 1.0 / RATE_CHANGE)
     side_ratio = max(k_pos, k_neg) / max(min(k_pos, k_neg), 1e-300) if min(k_pos, k_neg) > 0 else math.inf
     if (harder[0] != harder[1] or softer[0] != softer[1]) or side_ratio >= SIDE_RATIO:
-        return "asymmetric", numbers
+        return "asymmetric"
     if all(harder):
-        return ("knee" if sharp else "hardening"), numbers
+        return "hardening"
     if all(softer):
-        return "softening", numbers
-    return "linear", numbers
+        return "softening"
+    return "linear"
 
 
 def mm(value_m: float) -> str:
