@@ -41,6 +41,7 @@ ROUNDS = {
     3: ("truths.heldout.round3.forms", 9901),
     4: ("truths.heldout.round4.forms", 10001),
     5: ("truths.heldout.round5.forms", 10101),
+    6: ("truths.heldout.round6.forms", 10201),
 }
 MODULES = {k: importlib.import_module(m) for k, (m, _) in ROUNDS.items()}
 CASES = [(k, c, b) for k, mod in MODULES.items() for c in mod.HELD_OUT_FORMS for b in c.baselines]
