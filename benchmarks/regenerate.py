@@ -134,6 +134,7 @@ BENCHMARKS = (
     *_heldout_round(3, minutes=15, minutes_both=25),
     *_heldout_round(4, minutes=5, minutes_both=20),
     *_heldout_round(5, minutes=8, minutes_both=25),
+    *_heldout_round(6, minutes=15, minutes_both=30),
     Benchmark(
         "diagnosis_heldout_dev",
         "diagnose_heldout.py",
