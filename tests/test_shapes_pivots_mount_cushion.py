@@ -121,6 +121,35 @@ def test_steady_sliding_friction_is_the_coulomb_levels_plus_the_static_excess():
     assert pivots.steady_friction(0.0, values, base) == 0.0  # the smoothed sgn
 
 
+def test_the_rigid_slider_takes_the_baselines_coulomb_away_but_never_more_than_it_has(base_acc):
+    """f_1 < 0 lowers 001's Coulomb level below its fit bound, to none at f_1 = -F_0 (the seat with F_0
+    = 0 and no slider, simulated apart), and no further (f_1 = -F_0 - 5 N is f_1 = -F_0); on seat_linear
+    (F_0 = 0) a negative slider is no slider. The steady friction and the reading say the same level."""
+    eff = SHAPE_EFFECTS["pivots_shape"]
+    assert eff.parameters[0].lower == -pivots.RIGID_TAKES_N == -2.0
+    seat = get_baseline("seat")
+    row = {p.name: p.initial for p in seat.free} | {"F_0": 2.0}
+    full = seat.full(np.array([[row[p.name] for p in seat.free]]))
+    none = seat.full(np.array([[(row | {"F_0": 0.0})[p.name] for p in seat.free]]))
+    plain = {"f_slip_1_N": 0.0, "f_slip_2_N": 0.0, "f_slip_3_N": 0.0, "F_static_excess_N": 0.0}
+    ref = simulate_effect(NONE, none, None, base_acc, 200.0)["seat_acc"][0]
+    rms = np.sqrt(np.mean(ref**2))
+    for f_1 in (-2.0, -7.0):
+        taken = simulate_effect(eff, full, eff.values(plain | {"f_slip_1_N": f_1})[None, :], base_acc, 200.0)
+        np.testing.assert_allclose(taken["seat_acc"][0], ref, rtol=0, atol=1e-12 * rms)
+    kept = simulate_effect(NONE, full, None, base_acc, 200.0)["seat_acc"][0]
+    assert np.sqrt(np.mean((kept - ref) ** 2)) > 1e-3 * rms  # the 2 N it took away are seen
+    linear = get_baseline("seat_linear")
+    lin = linear.full(np.array([[p.initial for p in linear.free]]))
+    lin_ref = simulate_effect(NONE, lin, None, base_acc, 200.0)["seat_acc"][0]
+    lin_neg = simulate_effect(eff, lin, eff.values(plain | {"f_slip_1_N": -2.0})[None, :], base_acc, 200.0)
+    np.testing.assert_array_equal(lin_neg["seat_acc"][0], lin_ref)
+    values = dict(zip(eff.names, eff.values(plain | {"f_slip_1_N": -5.0, "f_slip_2_N": 12.0})))
+    assert pivots.steady_friction(0.3, values, {"F_0": 2.0}) == pytest.approx(12.0, rel=1e-9)
+    r = pivots.read_shape(values, {"F_0": 2.0}, {"travel_max_m": 0.02, "velocity_max_m_s": 0.4})
+    assert r.numbers["coulomb_N"] == 0.0 and r.numbers["loop_saturation_N"] == pytest.approx(12.0)
+
+
 @pytest.mark.parametrize("slope, growth, q90_share", [(0.0, 0.0, 1e-3), (-15.0, 40.0, 3e-3)])
 def test_the_kernels_pivots_are_the_loop_of_their_own_element(base_acc, slope, growth, q90_share):
     """The force the kernel applies (seat acceleration against the baseline's, times m), less the

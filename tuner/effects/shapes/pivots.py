@@ -23,15 +23,19 @@ elastic element RK4 can carry at a seat's step; a Coulomb truth (seat_linear + c
 fitted by three elastic elements at 0.1 mm strokes left 0.039 of gap at the truth's baseline (its
 smoothed law: 1e-4 or less), and the fit then hid the friction in the static excess. The elastic
 elements' strokes are not fitted one by one: d_i = ``stroke_m`` x STROKE_SHARES (1, 4), ``stroke_m``
-ONE fitted scale (log, 0.2-10 mm: from a sharp presliding to a rubber loop of several mm; its
-lower bound keeps the element's rate 2 |v| / d within 4x the seat's sub-steps), the shares fixed here,
+ONE fitted scale (log, 0.1-10 mm: from a sharp presliding to a rubber loop of several mm; its
+lower bound keeps the element's rate 2 |v| / d within 7x the seat's sub-steps, 1.25 ms / 7 at 0.5 m/s;
+0.2 mm and 4x until round 5's elastoplastic pivot friction, a spent form, fitted there at the bound
+with twice the residual it left at 0.11 mm, its presliding 0.06-0.2 mm), the shares fixed here,
 never per case. (A fixed reference stroke taken from the records would need a parameter the fit
 holds fixed, which ``EffectProblem`` has not; the one scale is fitted instead.) Beside the loop, a
 Stribeck-like static excess: F_st d(v/v_s) sgn(v), the force at rest above the sliding level, d
 ``stiction``'s Gaussian exp(-(v/v_s)^2) to third order (``stick_decay``), which no rate-independent
 element can carry. Parameters: f_1 (rigid), f_2, f_3, stroke_m, F_st, v_s (v_s a ``shape``
 parameter: half of a scan keeps 10 mm/s). On 001's seat f_1 and the baseline's F_0 are one Coulomb
-level (only their sum reaches the data; the reading adds them).
+level (only their sum reaches the data; the reading adds them); f_1 may be negative, to take up to
+RIGID_TAKES_N of the baseline's Coulomb away and never more than it has (``rigid_level``): a friction
+that is all presliding has no rigid level, and the baseline's F_0 cannot go below its fit bound.
 The whole friction (loop, slider and excess) is scaled by a level that moves with the deflection x,
 
     s(x) = max(0, 1 + a x + b |x|)        (``level_of``; a, b [1/m]: ``level_slope_per_m``, ``level_growth_per_m``)
@@ -63,6 +67,7 @@ import numpy as np
 
 from ..base import Effect, EffectParameter, deflection_level_parameters, saturation
 from ..base import deflection_level as level_of
+from ..baselines import BASELINES
 from .context import ranges
 from .reading import Curve, ShapeReading, curve_grid, mm
 
@@ -72,12 +77,18 @@ V_MAX_M_S = 0.5  # relative speed assumed for the stability estimate (a seat's g
 # records reach 0.45-0.52 m/s)
 STICK_EXCESS_SHARE = 0.3  # the force at rest above the sliding level by this share: a breakaway
 STEP_STROKE_SHARE = 0.01  # presliding over less than this share of the travel: a step, not a loop,
-STEP_STROKE_FLOOR_M = 0.3e-3  # nor over less than 3x the sharpest loop the shape can fit (stroke_m's
-# lower bound: a Coulomb law's fit ends there)
+STEP_STROKE_FLOOR_M = 0.3e-3  # nor over less than 3x the sharpest loop at stroke_m's former lower
+# bound of 0.2 mm (a Coulomb law's fit ends at the bound; kept when the bound fell to 0.1 mm)
 V_STICK_MAX_M_S = 0.03  # a static excess that held to 0.1 m/s (stiction's bound) would be a
 # sliding level over most of a seat's speeds: a Coulomb friction's fit
 # took it there (18 N "stuck" below 0.1 m/s, 0.3 N sliding), and that
 # level is the elements' to carry
+# How much Coulomb friction the rigid slider may take away: the 001 seat's F_0 floor (its fit bound),
+# so that a set with this shape can carry a friction that is all presliding, none of it rigid (the
+# baseline alone cannot go below that floor; on seat_linear F_0 is 0, and ``rigid_level`` keeps the
+# total there at 0 or more). Why: round 5's elastoplastic pivot friction on 001's seat (a spent form)
+# fitted here with 2 N of rigid Coulomb it did not have left twice the frame shape's train residual.
+RIGID_TAKES_N = next(p.lower for p in BASELINES["seat"].free if p.name == "F_0")
 NEGLIGIBLE_N = 1.0  # a fitted friction below this (rigid slider, loop and excess together)
 # reads as nothing: a fit to a seat with none put 0.14 N there
 LOOP_STEPS = 400  # RK4 steps a side of the reading's loop
@@ -88,7 +99,15 @@ LEVEL_TRAVEL_M = 0.03  # the travel at which the stability estimate takes the le
 LEVEL_CHANGE = 0.2  # a level that moves by this share over the travel is said in the reading
 
 PARAMETERS = (
-    EffectParameter("f_slip_1_N", "N", 5.0, 0.0, 80.0, 0.0, "slip force of the rigid element (a Coulomb slider)"),
+    EffectParameter(
+        "f_slip_1_N",
+        "N",
+        5.0,
+        -RIGID_TAKES_N,
+        80.0,
+        0.0,
+        "slip force of the rigid element (a Coulomb slider; < 0 takes the baseline's Coulomb away, to none)",
+    ),
     EffectParameter(
         "f_slip_2_N", "N", 5.0, 0.0, 80.0, 0.0, "slip force of the stiffer elastic element (stroke 1 x stroke_m)"
     ),
@@ -99,7 +118,7 @@ PARAMETERS = (
         "stroke_m",
         "m",
         1e-3,
-        0.2e-3,
+        0.1e-3,
         10e-3,
         10e-3,
         "slip stroke of the stiffer elastic element (the softer one's 4x it)",
@@ -143,6 +162,13 @@ INV_SHARES = tuple(1.0 / s for s in STROKE_SHARES)
 
 
 @nb.njit(inline="always")
+def rigid_level(f1, f_0):
+    """The rigid slider's slip force [N] beside the baseline's Coulomb F_0: f1, but never below -F_0
+    (the slider may take the baseline's Coulomb level away, never make the total push along)."""
+    return max(f1, -f_0)
+
+
+@nb.njit(inline="always")
 def stick_decay(v, v_stick):
     """How much of the static excess is left at speed v: 1 / (1 + r + r^2/2 + r^3/6), r = (v / v_s)^2,
     the Gaussian exp(-r) of ``stiction`` to within 2 % up to v_s (its Taylor series to third order),
@@ -181,7 +207,7 @@ def hook(
 ):
     inv_d = 1.0 / stroke  # one division: the hook runs at every RK4 stage
     w2, w3 = z2 * inv_d * INV_SHARES[0], z3 * inv_d * INV_SHARES[1]
-    sliding = (f1 + f_static * stick_decay(v, v_stick)) * saturation(v * fscale)
+    sliding = (rigid_level(f1, f_0) + f_static * stick_decay(v, v_stick)) * saturation(v * fscale)
     return level_of(x, slope, growth) * (f2 * w2 + f3 * w3 + sliding), slip_rate_of(v, w2), slip_rate_of(v, w3)
 
 
@@ -265,7 +291,8 @@ def steady_friction(v, values: dict, baseline: dict) -> np.ndarray:
     sgn = np.clip(v / FRICTION_WIDTH_M_S, -1.0, 1.0)
     forces, _ = element_arrays(values)
     excess = values["F_static_excess_N"] * stick_decay_np(v, values["v_stick_m_s"])
-    return (baseline.get("F_0", 0.0) + values["f_slip_1_N"] + forces.sum() + excess) * sgn
+    f_0 = baseline.get("F_0", 0.0)
+    return (f_0 + max(values["f_slip_1_N"], -f_0) + forces.sum() + excess) * sgn
 
 
 def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
@@ -292,7 +319,8 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     travel, speed = ranges(context)
     forces, strokes = element_arrays(values)
     f_0 = float(baseline.get("F_0", 0.0))
-    coulomb = f_0 + float(values["f_slip_1_N"])
+    rigid_n = max(float(values["f_slip_1_N"]), -f_0)  # what the rigid slider adds (< 0: takes away)
+    coulomb = f_0 + rigid_n
     v = curve_grid(speed)
     total = steady_friction(v, values, baseline)
     base = f_0 * np.clip(v / FRICTION_WIDTH_M_S, -1.0, 1.0)
@@ -304,7 +332,7 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     area = float(abs(np.trapezoid(f[closed], x[closed])))
     friction = area / (4.0 * travel)
     # the rigid slider's own loop at the same level: the Coulomb force that dissipates as much
-    _, rigid = loop_force(path, forces * 0.0, strokes, LOOP_STEPS, float(values["f_slip_1_N"]), a, b)
+    _, rigid = loop_force(path, forces * 0.0, strokes, LOOP_STEPS, rigid_n, a, b)
     rigid_friction = float(abs(np.trapezoid(rigid[closed], x[closed]))) / (4.0 * travel)
     up_x, up_f = x[2 * LOOP_STEPS :], f[2 * LOOP_STEPS :]  # the rising leg from -travel
     half = 0.5 * (up_f[0] + up_f[-1])
@@ -331,11 +359,10 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     }
     breaks = excess > 0 and excess >= STICK_EXCESS_SHARE * sliding
     loop = friction > rigid_friction and stroke >= max(STEP_STROKE_SHARE * travel, STEP_STROKE_FLOOR_M)
-    if float(values["f_slip_1_N"]) + friction + excess < NEGLIGIBLE_N:
+    if abs(rigid_n) + friction + excess < NEGLIGIBLE_N:
         shape = "linear"
         sentence = (
-            f"the pivots add {values['f_slip_1_N'] + friction + excess:.2g} N of friction at most: "
-            "nothing the records can see"
+            f"the pivots add {abs(rigid_n) + friction + excess:.2g} N of friction at most: nothing the records can see"
         )
     elif breaks:
         shape = "stick_slip"
