@@ -193,6 +193,25 @@ def test_misspelt_column_suggests_the_known_name(tmp_path):
     assert message.count("Fix:") == 1
 
 
+def test_two_missing_columns_are_never_told_to_rename_the_same_one(tmp_path):
+    """'Floor accel' and 'Seat accel' (a field export): 'Seat accel' is the nearer spelling of both
+    base_acc and seat_acc, and the fix for base_acc told the user to rename the seat's channel; each
+    file column is now suggested for one missing name at most, the closest pair first."""
+    text = csv_text(signals()).replace("base_acc", "Floor accel", 1).replace("seat_acc", "Seat accel", 1)
+    path = write(tmp_path, text)
+    both = refused(
+        path,
+        "did you mean 'seat_acc'?",
+        "rename 'Seat accel' to 'seat_acc'",
+        "add a column 'base_acc' [m/s²]",
+        require=("base_acc", "seat_acc"),
+    )
+    # where only base_acc is required, 'Seat accel' is still seat_acc's, not offered for base_acc
+    alone = refused(path, "add a column 'base_acc' [m/s²]", require=("base_acc",))
+    for message in (both, alone):
+        assert "did you mean 'base_acc'" not in message and "base_acc = 'Seat accel'" not in message
+
+
 def test_header_names_are_matched_without_case_and_unit(tmp_path):
     """``Time [s]`` and ``SEAT_ACC`` as DAQ exports write them are tuner's time and seat_acc, read with the
     header's unit; the values are the file's own."""

@@ -478,8 +478,11 @@ def _check_names(table, rmap, found, required, source, where) -> None:
     if missing:
         listing = ", ".join(repr(n) for n in table.names if n) or "(none)"
         said, fixes = [], []
+        # every known name not found competes for the file's columns (a 'Seat accel' is seat_acc's
+        # even where only base_acc is required)
+        guesses = _suggest_each(missing + [n for n in UNITS if n not in found and n not in missing], unknown)
         for name in missing:
-            guess = _suggest(name, unknown)
+            guess = guesses[name]
             if guess is not None:
                 said.append(f"{kind.capitalize()} {guess!r} is not a known name - did you mean {name!r}?")
                 unit = split_header_unit(guess)[1]
@@ -520,6 +523,30 @@ def _normalised(name: str) -> str:
 
     bare = split_header_unit(name)[0]
     return re.sub(r"[\s\-]+", "_", bare.lower())
+
+
+def _suggest_each(missing: list[str], unknown: list[str]) -> dict[str, str | None]:
+    """For each missing name the unknown one the user most probably meant, no unknown name for two:
+    the closest pairs first (pass every known name not found, so that none takes another's column). Why: a file with 'Floor accel' and 'Seat accel' had both base_acc and
+    seat_acc told to rename 'Seat accel' (the nearer spelling of either), so the fix for base_acc
+    named the seat's channel."""
+    by_norm: dict[str, str] = {}
+    for name in unknown:
+        if name:
+            by_norm.setdefault(_normalised(name), name)
+    pairs = []
+    for i, m in enumerate(missing):
+        for j, key in enumerate(by_norm):
+            score = 2.0 if key == m else difflib.SequenceMatcher(None, m, key).ratio()
+            if score >= 0.6:
+                pairs.append((-score, i, j, m, key))
+    out: dict[str, str | None] = dict.fromkeys(missing)
+    taken = set()
+    for _, _, _, m, key in sorted(pairs):
+        if out[m] is None and key not in taken:
+            out[m] = by_norm[key]
+            taken.add(key)
+    return out
 
 
 def _suggest(missing: str, unknown: list[str]) -> str | None:
