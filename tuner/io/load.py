@@ -525,15 +525,21 @@ def _normalised(name: str) -> str:
     return re.sub(r"[\s\-]+", "_", bare.lower())
 
 
-def _suggest_each(missing: list[str], unknown: list[str]) -> dict[str, str | None]:
-    """For each missing name the unknown one the user most probably meant, no unknown name for two:
-    the closest pairs first (pass every known name not found, so that none takes another's column). Why: a file with 'Floor accel' and 'Seat accel' had both base_acc and
-    seat_acc told to rename 'Seat accel' (the nearer spelling of either), so the fix for base_acc
-    named the seat's channel."""
+def _by_normalised(unknown: list[str]) -> dict[str, str]:
+    """{normalised name: the file's first name that normalises to it} of the unknown names."""
     by_norm: dict[str, str] = {}
     for name in unknown:
         if name:
             by_norm.setdefault(_normalised(name), name)
+    return by_norm
+
+
+def _suggest_each(missing: list[str], unknown: list[str]) -> dict[str, str | None]:
+    """For each missing name the unknown one the user most probably meant, no unknown name for two:
+    the closest pairs first (pass every known name not found, so that none takes another's column).
+    Why: a file with 'Floor accel' and 'Seat accel' had both base_acc and seat_acc told to rename
+    'Seat accel' (the nearer spelling of either), so the fix for base_acc named the seat's channel."""
+    by_norm = _by_normalised(unknown)
     pairs = []
     for i, m in enumerate(missing):
         for j, key in enumerate(by_norm):
@@ -551,10 +557,7 @@ def _suggest_each(missing: list[str], unknown: list[str]) -> dict[str, str | Non
 
 def _suggest(missing: str, unknown: list[str]) -> str | None:
     """The unknown name the user most probably meant as ``missing``."""
-    by_norm: dict[str, str] = {}
-    for name in unknown:
-        if name:
-            by_norm.setdefault(_normalised(name), name)
+    by_norm = _by_normalised(unknown)
     if missing in by_norm:
         return by_norm[missing]
     close = difflib.get_close_matches(missing, list(by_norm), n=1, cutoff=0.6)

@@ -161,11 +161,13 @@ def slip_rate(v, z, stroke):
 INV_SHARES = tuple(1.0 / s for s in STROKE_SHARES)
 
 
-@nb.njit(inline="always")
-def rigid_level(f1, f_0):
+def rigid_level_of(f1, f_0):
     """The rigid slider's slip force [N] beside the baseline's Coulomb F_0: f1, but never below -F_0
     (the slider may take the baseline's Coulomb level away, never make the total push along)."""
     return max(f1, -f_0)
+
+
+rigid_level = nb.njit(inline="always")(rigid_level_of)  # the hook's; the readings call rigid_level_of
 
 
 @nb.njit(inline="always")
@@ -292,7 +294,7 @@ def steady_friction(v, values: dict, baseline: dict) -> np.ndarray:
     forces, _ = element_arrays(values)
     excess = values["F_static_excess_N"] * stick_decay_np(v, values["v_stick_m_s"])
     f_0 = baseline.get("F_0", 0.0)
-    return (f_0 + max(values["f_slip_1_N"], -f_0) + forces.sum() + excess) * sgn
+    return (f_0 + rigid_level_of(values["f_slip_1_N"], f_0) + forces.sum() + excess) * sgn
 
 
 def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
@@ -319,7 +321,7 @@ def read_shape(values: dict, baseline: dict, context: dict) -> ShapeReading:
     travel, speed = ranges(context)
     forces, strokes = element_arrays(values)
     f_0 = float(baseline.get("F_0", 0.0))
-    rigid_n = max(float(values["f_slip_1_N"]), -f_0)  # what the rigid slider adds (< 0: takes away)
+    rigid_n = rigid_level_of(float(values["f_slip_1_N"]), f_0)  # what the slider adds (< 0: takes away)
     coulomb = f_0 + rigid_n
     v = curve_grid(speed)
     total = steady_friction(v, values, baseline)
